@@ -1,0 +1,7 @@
+//! Tiltlab: what tilting a quadcopter's motors does to its flight.
+//!
+//! [`physics`] is the one flight-model core (no UI, GPU or web dependency);
+//! the app (feature `viewer`), the CLI and the tests all call it.
+
+pub mod physics;
+pub mod sweep;

@@ -1,0 +1,315 @@
+//! Forces, moments and the state derivative (MODEL.md, "Motors" and "Rigid body").
+
+use std::f64::consts::TAU;
+
+use glam::{DMat3, DQuat, DVec3};
+
+use crate::physics::propeller::{Coefficients, PropellerKind, PropellerTable, RpmBracket};
+use crate::physics::vehicle::{Environment, Vehicle};
+
+/// The rigid body's state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    /// Centre-of-gravity position in the navigation frame (NED), m.
+    pub position_nav_m: DVec3,
+    /// Velocity in the navigation frame, m/s.
+    pub velocity_nav_m_s: DVec3,
+    /// Attitude, body to navigation: `v_nav = nav_from_body * v_body`.
+    pub nav_from_body: DQuat,
+    /// Body rates (p, q, r) about body x, y, z, rad/s.
+    pub rate_body_rad_s: DVec3,
+}
+
+impl Default for State {
+    /// At rest, level, at the origin.
+    fn default() -> Self {
+        Self {
+            position_nav_m: DVec3::ZERO,
+            velocity_nav_m_s: DVec3::ZERO,
+            nav_from_body: DQuat::IDENTITY,
+            rate_body_rad_s: DVec3::ZERO,
+        }
+    }
+}
+
+impl State {
+    /// Euler angles (roll phi, pitch theta, yaw psi), aerospace Z-Y-X, rad.
+    pub fn euler_rad(&self) -> DVec3 {
+        euler_from_quat(self.nav_from_body)
+    }
+
+    /// Velocity in body axes, m/s.
+    pub fn velocity_body_m_s(&self) -> DVec3 {
+        self.nav_from_body.inverse() * self.velocity_nav_m_s
+    }
+
+    /// True when every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.position_nav_m.is_finite()
+            && self.velocity_nav_m_s.is_finite()
+            && self.nav_from_body.is_finite()
+            && self.rate_body_rad_s.is_finite()
+    }
+}
+
+/// Roll, pitch, yaw (Z-Y-X) of a body-to-navigation quaternion, rad.
+pub fn euler_from_quat(q: DQuat) -> DVec3 {
+    let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+    let roll = (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y));
+    let pitch = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin();
+    let yaw = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
+    DVec3::new(roll, pitch, yaw)
+}
+
+/// The body-to-navigation quaternion of Euler angles (roll, pitch, yaw), rad.
+pub fn quat_from_euler(roll: f64, pitch: f64, yaw: f64) -> DQuat {
+    DQuat::from_rotation_z(yaw) * DQuat::from_rotation_y(pitch) * DQuat::from_rotation_x(roll)
+}
+
+/// What one motor does at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotorOutput {
+    pub rpm: f64,
+    /// Advance ratio J = V / (n D).
+    pub j: f64,
+    pub ct: f64,
+    pub cp: f64,
+    /// Thrust magnitude along the motor axis, N.
+    pub thrust_n: f64,
+    /// Shaft (drag) torque magnitude, N m.
+    pub torque_n_m: f64,
+    /// Airspeed along the thrust axis, m/s (positive when climbing along it).
+    pub v_axial_m_s: f64,
+    /// True when J fell below the tabulated data (flagged, edge held).
+    pub below_data: bool,
+}
+
+/// A force and a moment, both in body axes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wrench {
+    pub force_body_n: DVec3,
+    pub moment_body_n_m: DVec3,
+}
+
+/// Per-motor constants of one vehicle, found once when it is built.
+#[derive(Clone, Debug)]
+pub(crate) struct MotorModel {
+    /// Unit thrust direction d (body).
+    pub dir_body: DVec3,
+    /// r x d, so that the thrust moment is `F (r x d)` and `(w x r) . d = w . (r x d)`.
+    pub r_cross_d: DVec3,
+    /// Spin sign s.
+    pub spin_sign: f64,
+    pub diameter_m: f64,
+    /// rho D^4, so that F = CT n^2 rho D^4 (eq. 8).
+    pub thrust_factor: f64,
+    /// rho D^5 / (2 pi), so that Q = CP n^2 rho D^5 / (2 pi) (eqs. 9, 10, 15).
+    pub torque_factor: f64,
+    /// I_mot s 2 pi: the rotor's angular momentum is `h = h_factor n d`.
+    pub h_factor: f64,
+    pub prop: PropModel,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) enum PropModel {
+    Table(std::sync::Arc<PropellerTable>),
+    Constant { ct: f64, cp: f64 },
+}
+
+/// What is held over one step for one motor (the speed is zero-order held).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MotorHeld {
+    pub rpm: f64,
+    /// n^2, (rev/s)^2.
+    pub n_sq: f64,
+    /// 1 / (n D), or 0 at standstill (J is then reported as 0).
+    pub inv_n_d: f64,
+    pub bracket: RpmBracket,
+}
+
+/// The vehicle compiled for fast evaluation.
+#[derive(Clone, Debug)]
+pub(crate) struct Model {
+    pub motors: Vec<MotorModel>,
+    pub mass_kg: f64,
+    pub inertia_kg_m2: DVec3,
+    pub inv_inertia: DVec3,
+    pub gravity_m_s2: f64,
+    pub wind_nav_m_s: DVec3,
+    pub drag_linear: f64,
+    pub drag_quadratic: f64,
+}
+
+/// The held inputs of one step.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Held {
+    pub motors: Vec<MotorHeld>,
+    /// Sum of the rotors' angular momenta, body, kg m^2/s (constant over a step).
+    pub rotor_momentum_body: DVec3,
+    pub force_dist_body_n: DVec3,
+    pub torque_dist_body_n_m: DVec3,
+}
+
+/// Time derivative of [`State`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Deriv {
+    pub d_position: DVec3,
+    pub d_velocity: DVec3,
+    pub d_attitude: DQuat,
+    pub d_rate: DVec3,
+}
+
+impl Model {
+    pub fn new(vehicle: &Vehicle, env: &Environment) -> Self {
+        let rho = env.air_density_kg_m3;
+        let motors = vehicle
+            .motors
+            .iter()
+            .map(|m| {
+                let d = m.thrust_dir_body();
+                let dia = m.propeller.diameter_m;
+                let d4 = dia * dia * dia * dia;
+                MotorModel {
+                    dir_body: d,
+                    r_cross_d: m.position_body_m.cross(d),
+                    spin_sign: m.spin.sign(),
+                    diameter_m: dia,
+                    thrust_factor: rho * d4,
+                    torque_factor: rho * d4 * dia / TAU,
+                    h_factor: vehicle.rotor_inertia_kg_m2 * m.spin.sign() * TAU,
+                    prop: match &m.propeller.kind {
+                        PropellerKind::Table(t) => PropModel::Table(t.clone()),
+                        PropellerKind::Constant { ct, cp } => {
+                            PropModel::Constant { ct: *ct, cp: *cp }
+                        }
+                    },
+                }
+            })
+            .collect();
+        Self {
+            motors,
+            mass_kg: vehicle.mass_kg,
+            inertia_kg_m2: vehicle.inertia_kg_m2,
+            inv_inertia: vehicle.inertia_kg_m2.recip(),
+            gravity_m_s2: env.gravity_m_s2,
+            wind_nav_m_s: env.wind_nav_m_s,
+            drag_linear: vehicle.options.drag_linear_n_per_m_s,
+            drag_quadratic: vehicle.options.drag_quadratic_n_per_m2_s2,
+        }
+    }
+
+    /// Fills `held` for motor speeds `rpm` (negative speeds are taken as 0).
+    pub fn hold(&self, rpm: &[f64], force_dist: DVec3, torque_dist: DVec3, held: &mut Held) {
+        held.motors.clear();
+        let mut h = DVec3::ZERO;
+        for (m, &r) in self.motors.iter().zip(rpm) {
+            let rpm = if r > 0.0 { r } else { 0.0 };
+            let n = rpm / 60.0;
+            let bracket = match &m.prop {
+                PropModel::Table(t) => t.bracket(rpm),
+                PropModel::Constant { .. } => RpmBracket::default(),
+            };
+            held.motors.push(MotorHeld {
+                rpm,
+                n_sq: n * n,
+                inv_n_d: if n > 0.0 {
+                    1.0 / (n * m.diameter_m)
+                } else {
+                    0.0
+                },
+                bracket,
+            });
+            h += (m.h_factor * n) * m.dir_body;
+        }
+        held.rotor_momentum_body = h;
+        held.force_dist_body_n = force_dist;
+        held.torque_dist_body_n_m = torque_dist;
+    }
+
+    /// Body-frame wrench of all motors (thrust, drag torque, gyroscopic) at a
+    /// state given by its body airspeed and rates, writing each motor's output.
+    #[inline(always)]
+    pub fn motor_wrench(
+        &self,
+        held: &Held,
+        air_body_m_s: DVec3,
+        rate_body_rad_s: DVec3,
+        outputs: &mut [MotorOutput],
+    ) -> Wrench {
+        let mut force = DVec3::ZERO;
+        let mut moment = DVec3::ZERO;
+        for ((m, h), out) in self.motors.iter().zip(&held.motors).zip(outputs.iter_mut()) {
+            // V = (v_b + w x r - wind_b) . d, with (w x r) . d = w . (r x d)  (eq. 12, corrected).
+            let v_axial = air_body_m_s.dot(m.dir_body) + rate_body_rad_s.dot(m.r_cross_d);
+            let j = v_axial * h.inv_n_d; // eq. 7
+            let c = match &m.prop {
+                PropModel::Table(t) => t.at_bracket(h.bracket, j),
+                PropModel::Constant { ct, cp } => Coefficients {
+                    ct: *ct,
+                    cp: *cp,
+                    below_data: false,
+                },
+            };
+            let thrust = c.ct * h.n_sq * m.thrust_factor; // eq. 8
+            let torque = c.cp * h.n_sq * m.torque_factor; // eqs. 9, 10, 15
+            force += thrust * m.dir_body;
+            // r x (F d) - s Q d; the gyroscopic term is added once for all rotors below.
+            moment += thrust * m.r_cross_d - (m.spin_sign * torque) * m.dir_body;
+            *out = MotorOutput {
+                rpm: h.rpm,
+                j,
+                ct: c.ct,
+                cp: c.cp,
+                thrust_n: thrust,
+                torque_n_m: torque,
+                v_axial_m_s: v_axial,
+                below_data: c.below_data && h.rpm > 0.0,
+            };
+        }
+        // Gyroscopic moment -w x h, h the sum of the rotors' momenta (eqs. 24-26, corrected).
+        moment -= rate_body_rad_s.cross(held.rotor_momentum_body);
+        Wrench {
+            force_body_n: force,
+            moment_body_n_m: moment,
+        }
+    }
+
+    /// The state derivative (eqs. 5, 6, 20-22, 27), writing each motor's output.
+    #[inline]
+    pub fn derivative(&self, s: &State, held: &Held, outputs: &mut [MotorOutput]) -> Deriv {
+        let q = s.nav_from_body;
+        let body_from_nav = DMat3::from_quat(q).transpose();
+        let air_body = body_from_nav * (s.velocity_nav_m_s - self.wind_nav_m_s);
+        let w = s.rate_body_rad_s;
+        let motors = self.motor_wrench(held, air_body, w, outputs);
+        let mut force_body = motors.force_body_n + held.force_dist_body_n;
+        if self.drag_linear != 0.0 || self.drag_quadratic != 0.0 {
+            force_body -= (self.drag_linear + self.drag_quadratic * air_body.length()) * air_body;
+        }
+        let moment_body = motors.moment_body_n_m + held.torque_dist_body_n_m;
+        let accel_nav = body_from_nav.transpose() * (force_body / self.mass_kg)
+            + DVec3::new(0.0, 0.0, self.gravity_m_s2);
+        let iw = self.inertia_kg_m2 * w;
+        let d_rate = (moment_body - w.cross(iw)) * self.inv_inertia;
+        let d_attitude = q * DQuat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;
+        Deriv {
+            d_position: s.velocity_nav_m_s,
+            d_velocity: accel_nav,
+            d_attitude,
+            d_rate,
+        }
+    }
+}
+
+impl State {
+    /// `self + k * d`, the RK4 stage update.
+    #[inline]
+    pub(crate) fn advanced(&self, d: &Deriv, k: f64) -> State {
+        State {
+            position_nav_m: self.position_nav_m + d.d_position * k,
+            velocity_nav_m_s: self.velocity_nav_m_s + d.d_velocity * k,
+            nav_from_body: self.nav_from_body + d.d_attitude * k,
+            rate_body_rad_s: self.rate_body_rad_s + d.d_rate * k,
+        }
+    }
+}

@@ -1,0 +1,27 @@
+//! The flight-model core: one rigid body with tiltable motors (MODEL.md).
+//!
+//! Everything here is f64 and SI units; names carry units and frames
+//! (`thrust_n`, `rate_body_rad_s`, `world_from_body`). This module depends on
+//! no UI, GPU or web crate, so it builds and tests with the viewer off.
+//!
+//! Frames: navigation n is NED (x north, y east, z down, gravity `+g` on z);
+//! body b is FRD (x forward, y right, z down) with its origin at the centre
+//! of gravity. Attitude is the unit quaternion `nav_from_body`.
+
+pub mod dynamics;
+pub mod effectiveness;
+pub mod error;
+pub mod experiments;
+pub mod per3;
+pub mod presets;
+pub mod propeller;
+pub mod scenario;
+pub mod sim;
+pub mod trim;
+pub mod vehicle;
+
+pub use dynamics::{MotorOutput, State, Wrench};
+pub use error::ModelError;
+pub use propeller::{Coefficients, Propeller, PropellerTable};
+pub use sim::{Inputs, Simulator, StepRecord};
+pub use vehicle::{Environment, Motor, Spin, Vehicle};

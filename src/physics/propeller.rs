@@ -1,0 +1,382 @@
+//! Propeller coefficients: tabulated (rpm, J) -> (CT, CP) data or constants.
+//!
+//! Interpolation follows MODEL.md: linear in J within each tabulated rpm, then
+//! linear in rpm between the two neighbouring tabulated rpms. Outside the
+//! table the edge is held: J below the first row takes the first row's values
+//! and is flagged (`below_data`), J above the last row takes the last row,
+//! rpm outside the tabulated range takes the nearest tabulated rpm.
+
+use std::sync::Arc;
+
+use crate::physics::error::ModelError;
+
+/// The APC 9x4.5MR table shipped with Tiltlab, derived from APC's PER3 file by
+/// `tiltlab propeller convert` (see `assets/propellers/README.md`).
+pub const APC_9X45MR_CSV: &str = include_str!("../../assets/propellers/apc_9x4.5mr.csv");
+
+/// The key under which scenarios name the shipped table.
+pub const APC_9X45MR_KEY: &str = "apc-9x4.5mr";
+
+/// Diameter of the APC 9x4.5MR (9 in), m.
+pub const APC_9X45MR_DIAMETER_M: f64 = 0.2286;
+
+/// Thrust and power coefficients at one operating point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coefficients {
+    /// CT = T / (rho n^2 D^4).
+    pub ct: f64,
+    /// CP = P / (rho n^3 D^5).
+    pub cp: f64,
+    /// True when J was below the first tabulated row (descent into the own wake).
+    pub below_data: bool,
+}
+
+/// One tabulated rpm: rows of (J, CT, CP), J strictly increasing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RpmBlock {
+    pub rpm: f64,
+    pub j: Vec<f64>,
+    pub ct: Vec<f64>,
+    pub cp: Vec<f64>,
+    /// First J and 1 / (mean J step), a start guess for the row search.
+    j0: f64,
+    inv_step: f64,
+}
+
+impl RpmBlock {
+    /// Builds a block, checking that J strictly increases and all values are finite.
+    pub fn new(rpm: f64, rows: Vec<(f64, f64, f64)>, source: &str) -> Result<Self, ModelError> {
+        let bad = |message: String| ModelError::PropellerData {
+            source_name: source.to_owned(),
+            line: 0,
+            message,
+        };
+        if rows.is_empty() {
+            return Err(bad(format!("rpm {rpm}: block has no rows")));
+        }
+        if !(rpm.is_finite() && rpm > 0.0) {
+            return Err(bad(format!("rpm must be a positive number, got {rpm}")));
+        }
+        let mut j = Vec::with_capacity(rows.len());
+        let mut ct = Vec::with_capacity(rows.len());
+        let mut cp = Vec::with_capacity(rows.len());
+        for (k, &(jk, ctk, cpk)) in rows.iter().enumerate() {
+            if !(jk.is_finite() && ctk.is_finite() && cpk.is_finite()) {
+                return Err(bad(format!(
+                    "rpm {rpm}, row {}: non-finite J, CT or CP",
+                    k + 1
+                )));
+            }
+            if let Some(&prev) = j.last() {
+                if jk <= prev {
+                    return Err(bad(format!(
+                        "rpm {rpm}: J must strictly increase, got {jk} after {prev}"
+                    )));
+                }
+            }
+            j.push(jk);
+            ct.push(ctk);
+            cp.push(cpk);
+        }
+        let j0 = j[0];
+        let span = j[j.len() - 1] - j0;
+        let inv_step = if j.len() > 1 {
+            (j.len() - 1) as f64 / span
+        } else {
+            0.0
+        };
+        Ok(Self {
+            rpm,
+            j,
+            ct,
+            cp,
+            j0,
+            inv_step,
+        })
+    }
+
+    /// (CT, CP, below_data) at advance ratio `j`, linear between rows, edges held.
+    #[inline(always)]
+    fn at(&self, j: f64) -> (f64, f64, bool) {
+        let n = self.j.len();
+        if j <= self.j0 || n == 1 {
+            return (self.ct[0], self.cp[0], j < self.j0);
+        }
+        if j >= self.j[n - 1] {
+            return (self.ct[n - 1], self.cp[n - 1], false);
+        }
+        // Start from the uniform-grid guess, then walk to the bracketing row.
+        let mut i = (((j - self.j0) * self.inv_step) as usize).min(n - 2);
+        while i > 0 && self.j[i] > j {
+            i -= 1;
+        }
+        while i + 2 < n && self.j[i + 1] <= j {
+            i += 1;
+        }
+        let w = (j - self.j[i]) / (self.j[i + 1] - self.j[i]);
+        (
+            self.ct[i] + w * (self.ct[i + 1] - self.ct[i]),
+            self.cp[i] + w * (self.cp[i + 1] - self.cp[i]),
+            false,
+        )
+    }
+}
+
+/// A propeller table: blocks at strictly increasing rpm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PropellerTable {
+    pub blocks: Vec<RpmBlock>,
+}
+
+/// The two tabulated rpms around an operating rpm and the weight of the upper one.
+/// Motor speed is held over a step, so this is found once per step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RpmBracket {
+    lo: usize,
+    hi: usize,
+    w_hi: f64,
+}
+
+impl PropellerTable {
+    /// Builds a table from blocks, sorting nothing: rpm must strictly increase.
+    pub fn new(blocks: Vec<RpmBlock>, source: &str) -> Result<Self, ModelError> {
+        if blocks.is_empty() {
+            return Err(ModelError::PropellerData {
+                source_name: source.to_owned(),
+                line: 0,
+                message: "no rpm blocks found".into(),
+            });
+        }
+        for pair in blocks.windows(2) {
+            if pair[1].rpm <= pair[0].rpm {
+                return Err(ModelError::PropellerData {
+                    source_name: source.to_owned(),
+                    line: 0,
+                    message: format!(
+                        "rpm blocks must strictly increase, got {} after {}",
+                        pair[1].rpm, pair[0].rpm
+                    ),
+                });
+            }
+        }
+        Ok(Self { blocks })
+    }
+
+    /// Tabulated rpm range (first, last).
+    pub fn rpm_range(&self) -> (f64, f64) {
+        (self.blocks[0].rpm, self.blocks[self.blocks.len() - 1].rpm)
+    }
+
+    /// Finds the tabulated rpms around `rpm`, holding the nearest one outside the range.
+    #[inline]
+    pub fn bracket(&self, rpm: f64) -> RpmBracket {
+        let b = &self.blocks;
+        let last = b.len() - 1;
+        // NaN compares false everywhere and lands on the first block.
+        if !(rpm > b[0].rpm) {
+            return RpmBracket {
+                lo: 0,
+                hi: 0,
+                w_hi: 0.0,
+            };
+        }
+        if rpm >= b[last].rpm {
+            return RpmBracket {
+                lo: last,
+                hi: last,
+                w_hi: 0.0,
+            };
+        }
+        let hi = b.partition_point(|blk| blk.rpm <= rpm);
+        let lo = hi - 1;
+        RpmBracket {
+            lo,
+            hi,
+            w_hi: (rpm - b[lo].rpm) / (b[hi].rpm - b[lo].rpm),
+        }
+    }
+
+    /// Coefficients at advance ratio `j` within a bracket from [`Self::bracket`].
+    #[inline(always)]
+    pub fn at_bracket(&self, bracket: RpmBracket, j: f64) -> Coefficients {
+        let (ct_lo, cp_lo, below) = self.blocks[bracket.lo].at(j);
+        if bracket.w_hi == 0.0 {
+            return Coefficients {
+                ct: ct_lo,
+                cp: cp_lo,
+                below_data: below,
+            };
+        }
+        let (ct_hi, cp_hi, below_hi) = self.blocks[bracket.hi].at(j);
+        let w = bracket.w_hi;
+        Coefficients {
+            ct: ct_lo + w * (ct_hi - ct_lo),
+            cp: cp_lo + w * (cp_hi - cp_lo),
+            below_data: below || below_hi,
+        }
+    }
+
+    /// Coefficients at (J, rpm), bilinear with edges held.
+    pub fn at(&self, j: f64, rpm: f64) -> Coefficients {
+        self.at_bracket(self.bracket(rpm), j)
+    }
+
+    /// Parses a plain CSV table with header `rpm,j,ct,cp` (any row order).
+    pub fn from_csv(text: &str, source: &str) -> Result<Self, ModelError> {
+        let err = |line: usize, message: String| ModelError::PropellerData {
+            source_name: source.to_owned(),
+            line,
+            message,
+        };
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        let headers = reader
+            .headers()
+            .map_err(|e| err(1, format!("header: {e}")))?
+            .clone();
+        let want = ["rpm", "j", "ct", "cp"];
+        let names: Vec<String> = headers.iter().map(|h| h.to_ascii_lowercase()).collect();
+        if names.len() < 4 || names[..4] != want {
+            return Err(err(
+                1,
+                format!(
+                    "header must start with `rpm,j,ct,cp`, got `{}`",
+                    names.join(",")
+                ),
+            ));
+        }
+        let mut rows: Vec<(f64, f64, f64, f64)> = Vec::new();
+        for record in reader.records() {
+            let record = record.map_err(|e| {
+                let line = e.position().map_or(0, |p| p.line() as usize);
+                err(line, e.to_string())
+            })?;
+            let line = record.position().map_or(0, |p| p.line() as usize);
+            let mut v = [0.0; 4];
+            for (k, name) in want.iter().enumerate() {
+                let cell = record
+                    .get(k)
+                    .ok_or_else(|| err(line, format!("missing column `{name}`")))?;
+                let x: f64 = cell
+                    .parse()
+                    .map_err(|_| err(line, format!("column `{name}`: not a number: `{cell}`")))?;
+                if !x.is_finite() {
+                    return Err(err(
+                        line,
+                        format!("column `{name}`: must be finite, got `{cell}`"),
+                    ));
+                }
+                v[k] = x;
+            }
+            rows.push((v[0], v[1], v[2], v[3]));
+        }
+        rows.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let mut blocks = Vec::new();
+        let mut start = 0;
+        while start < rows.len() {
+            let rpm = rows[start].0;
+            let end = start + rows[start..].iter().take_while(|r| r.0 == rpm).count();
+            let block_rows = rows[start..end].iter().map(|r| (r.1, r.2, r.3)).collect();
+            blocks.push(RpmBlock::new(rpm, block_rows, source)?);
+            start = end;
+        }
+        Self::new(blocks, source)
+    }
+
+    /// Writes the table as CSV (`rpm,j,ct,cp`), shortest round-trip decimals.
+    pub fn to_csv(&self, header_comment: &str) -> String {
+        let mut out = String::new();
+        for line in header_comment.lines() {
+            out.push_str("# ");
+            out.push_str(line);
+            out.push('\n');
+        }
+        out.push_str("rpm,j,ct,cp\n");
+        for b in &self.blocks {
+            for k in 0..b.j.len() {
+                out.push_str(&format!("{},{},{},{}\n", b.rpm, b.j[k], b.ct[k], b.cp[k]));
+            }
+        }
+        out
+    }
+}
+
+/// How a propeller's coefficients are found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PropellerKind {
+    /// Tabulated against (rpm, J).
+    Table(Arc<PropellerTable>),
+    /// Constant coefficients, no J or rpm dependence.
+    Constant { ct: f64, cp: f64 },
+}
+
+/// A propeller: a name, a diameter and its coefficients.
+///
+/// A pusher (the APC 9x4.5MRP) is the tractor's mirror image spinning the
+/// other way; APC publishes no separate file for it, so it uses the same
+/// coefficients and only the motor's spin changes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Propeller {
+    pub name: String,
+    pub diameter_m: f64,
+    pub kind: PropellerKind,
+}
+
+impl Propeller {
+    /// The shipped APC 9x4.5MR table (APC PER3 data, v2022-0915).
+    pub fn apc_9x45mr() -> Self {
+        use std::sync::OnceLock;
+        static TABLE: OnceLock<Arc<PropellerTable>> = OnceLock::new();
+        let table = TABLE.get_or_init(|| {
+            // The embedded asset is checked by a test; failing here is a build defect.
+            Arc::new(
+                PropellerTable::from_csv(APC_9X45MR_CSV, "assets/propellers/apc_9x4.5mr.csv")
+                    .expect("shipped APC table parses"),
+            )
+        });
+        Self {
+            name: APC_9X45MR_KEY.into(),
+            diameter_m: APC_9X45MR_DIAMETER_M,
+            kind: PropellerKind::Table(table.clone()),
+        }
+    }
+
+    /// A constant-coefficient propeller.
+    pub fn constant(diameter_m: f64, ct: f64, cp: f64) -> Result<Self, ModelError> {
+        crate::physics::error::positive("propeller.diameter_m", diameter_m)?;
+        crate::physics::error::positive("propeller.ct", ct)?;
+        crate::physics::error::positive("propeller.cp", cp)?;
+        Ok(Self {
+            name: format!("constant ct={ct} cp={cp}"),
+            diameter_m,
+            kind: PropellerKind::Constant { ct, cp },
+        })
+    }
+
+    /// Coefficients at advance ratio `j` and speed `rpm`.
+    pub fn coefficients(&self, j: f64, rpm: f64) -> Coefficients {
+        match &self.kind {
+            PropellerKind::Table(t) => t.at(j, rpm),
+            PropellerKind::Constant { ct, cp } => Coefficients {
+                ct: *ct,
+                cp: *cp,
+                below_data: false,
+            },
+        }
+    }
+
+    /// Static (J = 0) coefficients at `rpm`.
+    pub fn static_coefficients(&self, rpm: f64) -> Coefficients {
+        self.coefficients(0.0, rpm)
+    }
+
+    /// The rpm range where the data is valid; `None` for constant coefficients.
+    pub fn rpm_range(&self) -> Option<(f64, f64)> {
+        match &self.kind {
+            PropellerKind::Table(t) => Some(t.rpm_range()),
+            PropellerKind::Constant { .. } => None,
+        }
+    }
+}

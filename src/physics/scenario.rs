@@ -1,0 +1,789 @@
+//! Scenario files (TOML): a vehicle, its environment and a run with inputs.
+//!
+//! The file types mirror the TOML one to one and reject unknown keys; the
+//! conversion to the model's types checks every value and names its key path.
+
+use std::path::Path;
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::physics::dynamics::{quat_from_euler, State};
+use crate::physics::error::{finite, ModelError};
+use crate::physics::per3::parse_per3;
+use crate::physics::propeller::{
+    Propeller, PropellerKind, PropellerTable, APC_9X45MR_DIAMETER_M, APC_9X45MR_KEY,
+};
+use crate::physics::sim::{Inputs, Simulator, StepRecord};
+use crate::physics::trim::trim;
+use crate::physics::vehicle::{Environment, Motor, Options, Spin, Vehicle};
+
+/// The most steps one run may take (over 27 hours at 1 ms).
+pub const MAX_STEPS: u64 = 100_000_000;
+
+// ---------------------------------------------------------------- file types
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    pub vehicle: VehicleFile,
+    #[serde(default)]
+    pub environment: EnvironmentFile,
+    pub propeller: PropellerFile,
+    pub motors: Vec<MotorFile>,
+    #[serde(default, skip_serializing_if = "OptionsFile::is_default")]
+    pub options: OptionsFile,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<InitialFile>,
+    pub run: RunFile,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleFile {
+    pub mass_kg: f64,
+    pub inertia_kg_m2: [f64; 3],
+    pub rotor_inertia_kg_m2: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentFile {
+    #[serde(default = "default_rho")]
+    pub air_density_kg_m3: f64,
+    #[serde(default = "default_g")]
+    pub gravity_m_s2: f64,
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub wind_nav_m_s: [f64; 3],
+}
+
+fn default_rho() -> f64 {
+    1.225
+}
+fn default_g() -> f64 {
+    9.81
+}
+fn is_zero3(v: &[f64; 3]) -> bool {
+    v.iter().all(|x| *x == 0.0)
+}
+
+impl Default for EnvironmentFile {
+    fn default() -> Self {
+        Self {
+            air_density_kg_m3: default_rho(),
+            gravity_m_s2: default_g(),
+            wind_nav_m_s: [0.0; 3],
+        }
+    }
+}
+
+/// `data = "apc-9x4.5mr"` (shipped), `file = "path"` (PER3 `.dat` or CSV), or `ct` and `cp`.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PropellerFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub data: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ct: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cp: Option<f64>,
+}
+
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum SpinFile {
+    Cw,
+    Ccw,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MotorFile {
+    pub position_m: [f64; 3],
+    #[serde(default)]
+    pub tilt_deg: [f64; 2],
+    pub spin: SpinFile,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub propeller: Option<PropellerFile>,
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OptionsFile {
+    #[serde(default)]
+    pub motor_time_constant_s: f64,
+    #[serde(default)]
+    pub drag_linear_n_per_m_s: f64,
+    #[serde(default)]
+    pub drag_quadratic_n_per_m2_s2: f64,
+}
+
+impl OptionsFile {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InitialFile {
+    #[serde(default)]
+    pub position_nav_m: [f64; 3],
+    #[serde(default)]
+    pub velocity_nav_m_s: [f64; 3],
+    /// Roll, pitch, yaw in degrees.
+    #[serde(default)]
+    pub euler_deg: [f64; 3],
+    #[serde(default)]
+    pub rate_body_rad_s: [f64; 3],
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum BaseRpmFile {
+    Values(Vec<f64>),
+    Word(String),
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RunFile {
+    pub duration_s: f64,
+    #[serde(default = "default_dt")]
+    pub dt_s: f64,
+    pub base_rpm: BaseRpmFile,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub steps: Vec<StepFile>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub disturbances: Vec<DisturbanceFile>,
+}
+
+fn default_dt() -> f64 {
+    0.001
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StepFile {
+    pub start_s: f64,
+    pub duration_s: f64,
+    pub delta_rpm: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DisturbanceFile {
+    pub start_s: f64,
+    pub duration_s: f64,
+    #[serde(default)]
+    pub torque_body_n_m: [f64; 3],
+    #[serde(default)]
+    pub force_body_n: [f64; 3],
+}
+
+// ---------------------------------------------------------------- model types
+
+/// Where a run's base motor speeds come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BaseRpm {
+    /// The computed trim (level and still).
+    Trim,
+    /// Given per motor, rpm.
+    Values(Vec<f64>),
+}
+
+/// A pulse held on the steps k with `first_step <= k < end_step`
+/// (`start_s <= k dt < start_s + duration_s`, MODEL.md zero-order hold).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pulse<T> {
+    pub start_s: f64,
+    pub duration_s: f64,
+    pub value: T,
+}
+
+impl<T> Pulse<T> {
+    /// Whether the pulse acts on step `k` of a run at `dt_s`. Times are
+    /// compared in steps with a 1e-9 step tolerance, so that a pulse of 0.06 s
+    /// at dt = 1 ms covers exactly 60 steps despite decimal rounding.
+    pub fn active(&self, k: u64, dt_s: f64) -> bool {
+        let first = (self.start_s / dt_s - 1e-9).ceil();
+        let end = ((self.start_s + self.duration_s) / dt_s - 1e-9).ceil();
+        let k = k as f64;
+        first <= k && k < end
+    }
+}
+
+/// A disturbance in body axes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Disturbance {
+    pub torque_body_n_m: DVec3,
+    pub force_body_n: DVec3,
+}
+
+/// The run part of a scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    pub duration_s: f64,
+    pub dt_s: f64,
+    pub base_rpm: BaseRpm,
+    pub steps: Vec<Pulse<Vec<f64>>>,
+    pub disturbances: Vec<Pulse<Disturbance>>,
+}
+
+impl RunSpec {
+    /// Number of steps, `round(duration / dt)`.
+    pub fn step_count(&self) -> u64 {
+        (self.duration_s / self.dt_s).round() as u64
+    }
+
+    /// The inputs of step `k` over base speeds `base_rpm`.
+    pub fn inputs_at(&self, k: u64, base_rpm: &[f64], inputs: &mut Inputs) {
+        inputs.rpm.clear();
+        inputs.rpm.extend_from_slice(base_rpm);
+        for s in &self.steps {
+            if s.active(k, self.dt_s) {
+                for (r, d) in inputs.rpm.iter_mut().zip(&s.value) {
+                    *r += d;
+                }
+            }
+        }
+        inputs.force_dist_body_n = DVec3::ZERO;
+        inputs.torque_dist_body_n_m = DVec3::ZERO;
+        for d in &self.disturbances {
+            if d.active(k, self.dt_s) {
+                inputs.force_dist_body_n += d.value.force_body_n;
+                inputs.torque_dist_body_n_m += d.value.torque_body_n_m;
+            }
+        }
+    }
+}
+
+/// A complete, checked scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    pub name: String,
+    pub vehicle: Vehicle,
+    pub environment: Environment,
+    pub initial: State,
+    pub run: RunSpec,
+}
+
+/// A finished (or stopped) run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutcome {
+    /// The base speeds used (the trim where asked), rpm.
+    pub base_rpm: Vec<f64>,
+    /// Records written.
+    pub records: u64,
+    /// Set when the run stopped early (divergence); the records up to then stand.
+    pub stopped: Option<ModelError>,
+}
+
+fn invalid(field: impl Into<String>, message: impl Into<String>) -> ModelError {
+    ModelError::invalid(field, message)
+}
+
+fn vec3(field: &str, v: [f64; 3]) -> Result<DVec3, ModelError> {
+    for (k, x) in v.iter().enumerate() {
+        finite(&format!("{field}[{k}]"), *x)?;
+    }
+    Ok(DVec3::from_array(v))
+}
+
+fn non_negative(field: &str, v: f64) -> Result<f64, ModelError> {
+    finite(field, v)?;
+    if v < 0.0 {
+        return Err(invalid(field, format!("must not be negative, got {v}")));
+    }
+    Ok(v)
+}
+
+/// Reads a propeller section. `base_dir` resolves `file` (None: files not allowed, as on the web).
+pub fn propeller_from_file(
+    p: &PropellerFile,
+    field: &str,
+    base_dir: Option<&Path>,
+) -> Result<Propeller, ModelError> {
+    let given = [
+        p.data.is_some(),
+        p.file.is_some(),
+        p.ct.is_some() || p.cp.is_some(),
+    ];
+    if given.iter().filter(|g| **g).count() != 1 {
+        return Err(invalid(
+            field,
+            "give exactly one of `data` (a shipped table), `file` (a PER3 or CSV table), or `ct` and `cp`",
+        ));
+    }
+    if let Some(d) = p.diameter_m {
+        crate::physics::error::positive(&format!("{field}.diameter_m"), d)?;
+    }
+    if let Some(key) = &p.data {
+        if key != APC_9X45MR_KEY {
+            return Err(invalid(
+                format!("{field}.data"),
+                format!("unknown propeller table `{key}`; known: `{APC_9X45MR_KEY}`"),
+            ));
+        }
+        let mut prop = Propeller::apc_9x45mr();
+        prop.diameter_m = p.diameter_m.unwrap_or(APC_9X45MR_DIAMETER_M);
+        return Ok(prop);
+    }
+    if let Some(path) = &p.file {
+        let Some(dir) = base_dir else {
+            return Err(invalid(
+                format!("{field}.file"),
+                "files cannot be read here; use `data` or `ct`/`cp`",
+            ));
+        };
+        let diameter_m = p
+            .diameter_m
+            .ok_or_else(|| invalid(format!("{field}.diameter_m"), "required with `file`"))?;
+        let full = dir.join(path);
+        let bytes = std::fs::read(&full).map_err(|e| {
+            invalid(
+                format!("{field}.file"),
+                format!("cannot read {}: {e}", full.display()),
+            )
+        })?;
+        let source = full.display().to_string();
+        let table = if path.to_ascii_lowercase().ends_with(".csv") {
+            let text = std::str::from_utf8(&bytes).map_err(|_| {
+                invalid(
+                    format!("{field}.file"),
+                    format!("{source}: not valid UTF-8"),
+                )
+            })?;
+            PropellerTable::from_csv(text, &source)?
+        } else {
+            parse_per3(&bytes, &source)?
+        };
+        return Ok(Propeller {
+            name: path.clone(),
+            diameter_m,
+            kind: PropellerKind::Table(std::sync::Arc::new(table)),
+        });
+    }
+    let ct =
+        p.ct.ok_or_else(|| invalid(format!("{field}.ct"), "required with `cp`"))?;
+    let cp =
+        p.cp.ok_or_else(|| invalid(format!("{field}.cp"), "required with `ct`"))?;
+    let diameter_m = p
+        .diameter_m
+        .ok_or_else(|| invalid(format!("{field}.diameter_m"), "required with `ct` and `cp`"))?;
+    for (k, v) in [("ct", ct), ("cp", cp)] {
+        crate::physics::error::positive(&format!("{field}.{k}"), v)?;
+    }
+    Propeller::constant(diameter_m, ct, cp)
+}
+
+/// The file form of a propeller.
+pub fn propeller_to_file(p: &Propeller) -> PropellerFile {
+    match &p.kind {
+        PropellerKind::Constant { ct, cp } => PropellerFile {
+            diameter_m: Some(p.diameter_m),
+            ct: Some(*ct),
+            cp: Some(*cp),
+            ..Default::default()
+        },
+        PropellerKind::Table(_) if p.name == APC_9X45MR_KEY => PropellerFile {
+            data: Some(p.name.clone()),
+            diameter_m: (p.diameter_m != APC_9X45MR_DIAMETER_M).then_some(p.diameter_m),
+            ..Default::default()
+        },
+        PropellerKind::Table(_) => PropellerFile {
+            file: Some(p.name.clone()),
+            diameter_m: Some(p.diameter_m),
+            ..Default::default()
+        },
+    }
+}
+
+impl ScenarioFile {
+    /// Parses TOML text, naming the key path of any error.
+    pub fn from_toml(text: &str) -> Result<Self, ModelError> {
+        let de = toml::Deserializer::parse(text)
+            .map_err(|e| invalid("toml", one_line(&e.to_string())))?;
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let field = if path == "." || path.is_empty() {
+                "scenario".to_owned()
+            } else {
+                path
+            };
+            invalid(field, one_line(&e.into_inner().to_string()))
+        })
+    }
+
+    /// Writes TOML that [`ScenarioFile::from_toml`] reads back.
+    pub fn to_toml(&self) -> String {
+        // Serialising plain structs of numbers and strings cannot fail.
+        toml::to_string_pretty(self).unwrap_or_else(|e| format!("# could not write TOML: {e}\n"))
+    }
+
+    /// Checks every value and builds the scenario.
+    pub fn to_scenario(&self, base_dir: Option<&Path>) -> Result<Scenario, ModelError> {
+        let v = &self.vehicle;
+        let default_prop = propeller_from_file(&self.propeller, "propeller", base_dir)?;
+        if self.motors.is_empty() {
+            return Err(invalid("motors", "a vehicle needs at least one motor"));
+        }
+        if self.motors.len() > crate::physics::vehicle::MAX_MOTORS {
+            return Err(invalid(
+                "motors",
+                format!(
+                    "at most {} motors, got {}",
+                    crate::physics::vehicle::MAX_MOTORS,
+                    self.motors.len()
+                ),
+            ));
+        }
+        let mut motors = Vec::with_capacity(self.motors.len());
+        for (i, m) in self.motors.iter().enumerate() {
+            let propeller = match &m.propeller {
+                Some(p) => propeller_from_file(p, &format!("motors[{i}].propeller"), base_dir)?,
+                None => default_prop.clone(),
+            };
+            for (k, t) in m.tilt_deg.iter().enumerate() {
+                finite(&format!("motors[{i}].tilt_deg[{k}]"), *t)?;
+            }
+            motors.push(Motor {
+                position_body_m: vec3(&format!("motors[{i}].position_m"), m.position_m)?,
+                tilt_x_rad: m.tilt_deg[0].to_radians(),
+                tilt_y_rad: m.tilt_deg[1].to_radians(),
+                spin: match m.spin {
+                    SpinFile::Cw => Spin::Cw,
+                    SpinFile::Ccw => Spin::Ccw,
+                },
+                propeller,
+            });
+        }
+        let vehicle = Vehicle {
+            mass_kg: v.mass_kg,
+            inertia_kg_m2: DVec3::from_array(v.inertia_kg_m2),
+            rotor_inertia_kg_m2: v.rotor_inertia_kg_m2,
+            motors,
+            options: Options {
+                motor_time_constant_s: self.options.motor_time_constant_s,
+                drag_linear_n_per_m_s: self.options.drag_linear_n_per_m_s,
+                drag_quadratic_n_per_m2_s2: self.options.drag_quadratic_n_per_m2_s2,
+            },
+        };
+        vehicle.validate()?;
+        let e = &self.environment;
+        let environment = Environment {
+            air_density_kg_m3: e.air_density_kg_m3,
+            gravity_m_s2: e.gravity_m_s2,
+            wind_nav_m_s: vec3("environment.wind_nav_m_s", e.wind_nav_m_s)?,
+        };
+        environment.validate()?;
+        let initial = match &self.initial {
+            None => State::default(),
+            Some(i) => {
+                let eul = vec3("initial.euler_deg", i.euler_deg)?;
+                State {
+                    position_nav_m: vec3("initial.position_nav_m", i.position_nav_m)?,
+                    velocity_nav_m_s: vec3("initial.velocity_nav_m_s", i.velocity_nav_m_s)?,
+                    nav_from_body: quat_from_euler(
+                        eul.x.to_radians(),
+                        eul.y.to_radians(),
+                        eul.z.to_radians(),
+                    ),
+                    rate_body_rad_s: vec3("initial.rate_body_rad_s", i.rate_body_rad_s)?,
+                }
+            }
+        };
+        let run = self.run_spec(vehicle.motors.len())?;
+        Ok(Scenario {
+            name: self.name.clone().unwrap_or_else(|| "scenario".into()),
+            vehicle,
+            environment,
+            initial,
+            run,
+        })
+    }
+
+    fn run_spec(&self, n: usize) -> Result<RunSpec, ModelError> {
+        let r = &self.run;
+        crate::physics::error::positive("run.duration_s", r.duration_s)?;
+        crate::physics::error::positive("run.dt_s", r.dt_s)?;
+        if r.dt_s > r.duration_s {
+            return Err(invalid(
+                "run.dt_s",
+                format!(
+                    "must not exceed run.duration_s ({} s), got {}",
+                    r.duration_s, r.dt_s
+                ),
+            ));
+        }
+        if r.dt_s > 0.1 {
+            return Err(invalid(
+                "run.dt_s",
+                format!("must be at most 0.1 s for a stable RK4, got {}", r.dt_s),
+            ));
+        }
+        let steps = (r.duration_s / r.dt_s).round();
+        if steps > MAX_STEPS as f64 {
+            return Err(invalid(
+                "run.duration_s",
+                format!("the run would take {steps:.0} steps; at most {MAX_STEPS} (raise dt_s or shorten the run)"),
+            ));
+        }
+        let base_rpm = match &r.base_rpm {
+            BaseRpmFile::Word(w) if w == "trim" => BaseRpm::Trim,
+            BaseRpmFile::Word(w) => {
+                return Err(invalid(
+                    "run.base_rpm",
+                    format!("must be an array of rpm or \"trim\", got \"{w}\""),
+                ))
+            }
+            BaseRpmFile::Values(v) => {
+                if v.len() != n {
+                    return Err(invalid(
+                        "run.base_rpm",
+                        format!("needs one value per motor ({n}), got {}", v.len()),
+                    ));
+                }
+                for (k, x) in v.iter().enumerate() {
+                    let field = format!("run.base_rpm[{k}]");
+                    non_negative(&field, *x)?;
+                    if *x > 1.0e6 {
+                        return Err(invalid(field, format!("must be at most 1e6 rpm, got {x}")));
+                    }
+                }
+                BaseRpm::Values(v.clone())
+            }
+        };
+        let mut steps_out = Vec::new();
+        for (i, s) in r.steps.iter().enumerate() {
+            let f = format!("run.steps[{i}]");
+            non_negative(&format!("{f}.start_s"), s.start_s)?;
+            non_negative(&format!("{f}.duration_s"), s.duration_s)?;
+            if s.delta_rpm.len() != n {
+                return Err(invalid(
+                    format!("{f}.delta_rpm"),
+                    format!("needs one value per motor ({n}), got {}", s.delta_rpm.len()),
+                ));
+            }
+            for (k, x) in s.delta_rpm.iter().enumerate() {
+                let field = format!("{f}.delta_rpm[{k}]");
+                finite(&field, *x)?;
+                if x.abs() > 1.0e6 {
+                    return Err(invalid(field, format!("must be within +-1e6 rpm, got {x}")));
+                }
+            }
+            steps_out.push(Pulse {
+                start_s: s.start_s,
+                duration_s: s.duration_s,
+                value: s.delta_rpm.clone(),
+            });
+        }
+        let mut dist = Vec::new();
+        for (i, d) in r.disturbances.iter().enumerate() {
+            let f = format!("run.disturbances[{i}]");
+            non_negative(&format!("{f}.start_s"), d.start_s)?;
+            non_negative(&format!("{f}.duration_s"), d.duration_s)?;
+            dist.push(Pulse {
+                start_s: d.start_s,
+                duration_s: d.duration_s,
+                value: Disturbance {
+                    torque_body_n_m: vec3(&format!("{f}.torque_body_n_m"), d.torque_body_n_m)?,
+                    force_body_n: vec3(&format!("{f}.force_body_n"), d.force_body_n)?,
+                },
+            });
+        }
+        Ok(RunSpec {
+            duration_s: r.duration_s,
+            dt_s: r.dt_s,
+            base_rpm,
+            steps: steps_out,
+            disturbances: dist,
+        })
+    }
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file; errors name the file and the key.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = std::str::from_utf8(&bytes).map_err(|e| {
+            format!(
+                "{}: not valid UTF-8 (byte {})",
+                path.display(),
+                e.valid_up_to()
+            )
+        })?;
+        let dir = path.parent().unwrap_or_else(|| Path::new("."));
+        ScenarioFile::from_toml(text)
+            .and_then(|f| f.to_scenario(Some(dir)))
+            .map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// The file form of this scenario.
+    pub fn to_file(&self) -> ScenarioFile {
+        let first = self
+            .vehicle
+            .motors
+            .first()
+            .map(|m| propeller_to_file(&m.propeller));
+        let default_prop = first.unwrap_or_default();
+        let motors = self
+            .vehicle
+            .motors
+            .iter()
+            .map(|m| {
+                let p = propeller_to_file(&m.propeller);
+                MotorFile {
+                    position_m: m.position_body_m.to_array(),
+                    tilt_deg: m.tilt_deg(),
+                    spin: match m.spin {
+                        Spin::Cw => SpinFile::Cw,
+                        Spin::Ccw => SpinFile::Ccw,
+                    },
+                    propeller: (p != default_prop).then_some(p),
+                }
+            })
+            .collect();
+        let o = &self.vehicle.options;
+        let init = &self.initial;
+        let eul = init.euler_rad();
+        let initial = (*init != State::default()).then(|| InitialFile {
+            position_nav_m: init.position_nav_m.to_array(),
+            velocity_nav_m_s: init.velocity_nav_m_s.to_array(),
+            euler_deg: [eul.x.to_degrees(), eul.y.to_degrees(), eul.z.to_degrees()],
+            rate_body_rad_s: init.rate_body_rad_s.to_array(),
+        });
+        ScenarioFile {
+            name: Some(self.name.clone()),
+            vehicle: VehicleFile {
+                mass_kg: self.vehicle.mass_kg,
+                inertia_kg_m2: self.vehicle.inertia_kg_m2.to_array(),
+                rotor_inertia_kg_m2: self.vehicle.rotor_inertia_kg_m2,
+            },
+            environment: EnvironmentFile {
+                air_density_kg_m3: self.environment.air_density_kg_m3,
+                gravity_m_s2: self.environment.gravity_m_s2,
+                wind_nav_m_s: self.environment.wind_nav_m_s.to_array(),
+            },
+            propeller: default_prop,
+            motors,
+            options: OptionsFile {
+                motor_time_constant_s: o.motor_time_constant_s,
+                drag_linear_n_per_m_s: o.drag_linear_n_per_m_s,
+                drag_quadratic_n_per_m2_s2: o.drag_quadratic_n_per_m2_s2,
+            },
+            initial,
+            run: RunFile {
+                duration_s: self.run.duration_s,
+                dt_s: self.run.dt_s,
+                base_rpm: match &self.run.base_rpm {
+                    BaseRpm::Trim => BaseRpmFile::Word("trim".into()),
+                    BaseRpm::Values(v) => BaseRpmFile::Values(v.clone()),
+                },
+                steps: self
+                    .run
+                    .steps
+                    .iter()
+                    .map(|s| StepFile {
+                        start_s: s.start_s,
+                        duration_s: s.duration_s,
+                        delta_rpm: s.value.clone(),
+                    })
+                    .collect(),
+                disturbances: self
+                    .run
+                    .disturbances
+                    .iter()
+                    .map(|d| DisturbanceFile {
+                        start_s: d.start_s,
+                        duration_s: d.duration_s,
+                        torque_body_n_m: d.value.torque_body_n_m.to_array(),
+                        force_body_n: d.value.force_body_n.to_array(),
+                    })
+                    .collect(),
+            },
+        }
+    }
+
+    /// The base speeds: the given values, or the trim.
+    pub fn base_rpm(&self) -> Result<Vec<f64>, ModelError> {
+        match &self.run.base_rpm {
+            BaseRpm::Values(v) => Ok(v.clone()),
+            BaseRpm::Trim => Ok(trim(&self.vehicle, &self.environment)?.rpm),
+        }
+    }
+
+    /// Runs the scenario, handing every `every`-th record (t = 0 first, the
+    /// last step included) to `sink`. A divergence ends the run with the
+    /// records so far and is reported in [`RunOutcome::stopped`].
+    pub fn run<E>(
+        &self,
+        every: u64,
+        mut sink: impl FnMut(&StepRecord) -> Result<(), E>,
+    ) -> Result<Result<RunOutcome, E>, ModelError> {
+        let every = every.max(1);
+        let base = self.base_rpm()?;
+        let mut sim = Simulator::new(self.vehicle.clone(), self.environment, self.run.dt_s)?;
+        sim.reset(self.initial, &base);
+        let n_steps = self.run.step_count();
+        let mut inputs = Inputs::default();
+        let mut record = StepRecord {
+            t_s: 0.0,
+            state: self.initial,
+            motors: Vec::new(),
+        };
+        let mut written = 0;
+        let mut stopped = None;
+        for k in 0..=n_steps {
+            self.run.inputs_at(k, &base, &mut inputs);
+            let before = *sim.state();
+            if k < n_steps {
+                if let Err(e) = sim.step(&inputs) {
+                    stopped = Some(e);
+                }
+            } else {
+                sim.evaluate(&inputs);
+            }
+            if k % every == 0 || k == n_steps {
+                record.t_s = k as f64 * self.run.dt_s;
+                record.state = before;
+                record.motors.clear();
+                record.motors.extend_from_slice(sim.motor_outputs());
+                if let Err(e) = sink(&record) {
+                    return Ok(Err(e));
+                }
+                written += 1;
+            }
+            if stopped.is_some() {
+                break;
+            }
+        }
+        Ok(Ok(RunOutcome {
+            base_rpm: base,
+            records: written,
+            stopped,
+        }))
+    }
+
+    /// Runs and collects every `every`-th record.
+    pub fn run_collect(&self, every: u64) -> Result<(Vec<StepRecord>, RunOutcome), ModelError> {
+        let mut records = Vec::new();
+        let outcome = self
+            .run(every, |r| {
+                records.push(r.clone());
+                Ok::<(), std::convert::Infallible>(())
+            })?
+            .unwrap_or_else(|never| match never {});
+        Ok((records, outcome))
+    }
+}

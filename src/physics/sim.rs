@@ -1,0 +1,246 @@
+//! Fixed-step RK4 integration with zero-order-held inputs (MODEL.md, "Rigid body").
+
+use glam::DVec3;
+
+use crate::physics::dynamics::{Held, Model, MotorOutput, State, Wrench};
+use crate::physics::error::ModelError;
+use crate::physics::vehicle::{Environment, Vehicle};
+
+/// Divergence limits: a run whose state passes one of these stops with a message.
+pub mod limits {
+    /// Largest distance from the origin, m.
+    pub const POSITION_M: f64 = 1.0e5;
+    /// Largest speed, m/s.
+    pub const SPEED_M_S: f64 = 1.0e3;
+    /// Largest body rate magnitude, rad/s (about 160 rev/s).
+    pub const RATE_RAD_S: f64 = 1.0e3;
+}
+
+/// What drives the vehicle over one step, sampled at its start and held.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Inputs {
+    /// Commanded speed per motor, rpm.
+    pub rpm: Vec<f64>,
+    /// Disturbance force, body axes, N.
+    pub force_dist_body_n: DVec3,
+    /// Disturbance torque, body axes, N m.
+    pub torque_dist_body_n_m: DVec3,
+}
+
+/// One recorded instant: the state and each motor's output there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepRecord {
+    pub t_s: f64,
+    pub state: State,
+    pub motors: Vec<MotorOutput>,
+}
+
+/// A vehicle in flight, stepped at a fixed dt.
+#[derive(Clone, Debug)]
+pub struct Simulator {
+    vehicle: Vehicle,
+    env: Environment,
+    model: Model,
+    dt_s: f64,
+    step_index: u64,
+    state: State,
+    /// Actual motor speeds, rpm (they lag the command when a motor time constant is set).
+    motor_rpm: Vec<f64>,
+    held: Held,
+    outputs: Vec<MotorOutput>,
+    scratch: Vec<MotorOutput>,
+}
+
+impl Simulator {
+    /// A simulator at rest at the origin; checks the vehicle, environment and dt.
+    pub fn new(vehicle: Vehicle, env: Environment, dt_s: f64) -> Result<Self, ModelError> {
+        vehicle.validate()?;
+        env.validate()?;
+        crate::physics::error::positive("run.dt_s", dt_s)?;
+        if dt_s > 1.0 {
+            return Err(ModelError::invalid(
+                "run.dt_s",
+                format!("must be at most 1 s, got {dt_s}"),
+            ));
+        }
+        let model = Model::new(&vehicle, &env);
+        let n = vehicle.motors.len();
+        Ok(Self {
+            vehicle,
+            env,
+            model,
+            dt_s,
+            step_index: 0,
+            state: State::default(),
+            motor_rpm: vec![0.0; n],
+            held: Held::default(),
+            outputs: vec![MotorOutput::default(); n],
+            scratch: vec![MotorOutput::default(); n],
+        })
+    }
+
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    pub fn environment(&self) -> &Environment {
+        &self.env
+    }
+
+    /// Replaces the vehicle (a slider moved) keeping the state; it acts from the next step.
+    pub fn set_vehicle(&mut self, vehicle: Vehicle) -> Result<(), ModelError> {
+        vehicle.validate()?;
+        let n = vehicle.motors.len();
+        self.model = Model::new(&vehicle, &self.env);
+        self.vehicle = vehicle;
+        self.motor_rpm.resize(n, 0.0);
+        self.outputs.resize(n, MotorOutput::default());
+        self.scratch.resize(n, MotorOutput::default());
+        Ok(())
+    }
+
+    /// Replaces the environment, keeping the state.
+    pub fn set_environment(&mut self, env: Environment) -> Result<(), ModelError> {
+        env.validate()?;
+        self.model = Model::new(&self.vehicle, &env);
+        self.env = env;
+        Ok(())
+    }
+
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// Simulated time, `step_index * dt`, s.
+    pub fn t_s(&self) -> f64 {
+        self.step_index as f64 * self.dt_s
+    }
+
+    pub fn step_index(&self) -> u64 {
+        self.step_index
+    }
+
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Sets the state and motor speeds (for a reset or a scenario's initial condition).
+    pub fn reset(&mut self, state: State, motor_rpm: &[f64]) {
+        self.state = state;
+        self.step_index = 0;
+        for (dst, src) in self.motor_rpm.iter_mut().zip(motor_rpm) {
+            *dst = *src;
+        }
+    }
+
+    /// Each motor's output at the start of the last step (or after [`Self::evaluate`]).
+    pub fn motor_outputs(&self) -> &[MotorOutput] {
+        &self.outputs
+    }
+
+    /// The actual motor speeds, rpm.
+    pub fn motor_rpm(&self) -> &[f64] {
+        &self.motor_rpm
+    }
+
+    fn hold(&mut self, inputs: &Inputs) {
+        let n = self.motor_rpm.len();
+        if inputs.rpm.len() < n {
+            // Missing commands mean a stopped motor.
+            let mut rpm = inputs.rpm.clone();
+            rpm.resize(n, 0.0);
+            return self.hold(&Inputs {
+                rpm,
+                ..inputs.clone()
+            });
+        }
+        let tau = self.vehicle.options.motor_time_constant_s;
+        if tau <= 0.0 {
+            self.motor_rpm.copy_from_slice(&inputs.rpm[..n]);
+        }
+        self.model.hold(
+            &self.motor_rpm,
+            inputs.force_dist_body_n,
+            inputs.torque_dist_body_n_m,
+            &mut self.held,
+        );
+    }
+
+    /// Evaluates the motors at the current state under `inputs` without stepping,
+    /// and returns the total motor wrench in body axes.
+    pub fn evaluate(&mut self, inputs: &Inputs) -> Wrench {
+        self.hold(inputs);
+        let s = self.state;
+        let air_body = s.nav_from_body.inverse() * (s.velocity_nav_m_s - self.env.wind_nav_m_s);
+        self.model
+            .motor_wrench(&self.held, air_body, s.rate_body_rad_s, &mut self.outputs)
+    }
+
+    /// Advances one fixed step with classic RK4, inputs held over the step,
+    /// then renormalises the attitude quaternion.
+    pub fn step(&mut self, inputs: &Inputs) -> Result<(), ModelError> {
+        self.hold(inputs);
+        let dt = self.dt_s;
+        let s0 = self.state;
+        let k1 = self.model.derivative(&s0, &self.held, &mut self.outputs);
+        let k2 = self
+            .model
+            .derivative(&s0.advanced(&k1, 0.5 * dt), &self.held, &mut self.scratch);
+        let k3 = self
+            .model
+            .derivative(&s0.advanced(&k2, 0.5 * dt), &self.held, &mut self.scratch);
+        let k4 = self
+            .model
+            .derivative(&s0.advanced(&k3, dt), &self.held, &mut self.scratch);
+        let sixth = dt / 6.0;
+        let mut s = State {
+            position_nav_m: s0.position_nav_m
+                + (k1.d_position + 2.0 * k2.d_position + 2.0 * k3.d_position + k4.d_position)
+                    * sixth,
+            velocity_nav_m_s: s0.velocity_nav_m_s
+                + (k1.d_velocity + 2.0 * k2.d_velocity + 2.0 * k3.d_velocity + k4.d_velocity)
+                    * sixth,
+            nav_from_body: s0.nav_from_body
+                + (k1.d_attitude + k2.d_attitude * 2.0 + k3.d_attitude * 2.0 + k4.d_attitude)
+                    * sixth,
+            rate_body_rad_s: s0.rate_body_rad_s
+                + (k1.d_rate + 2.0 * k2.d_rate + 2.0 * k3.d_rate + k4.d_rate) * sixth,
+        };
+        s.nav_from_body = s.nav_from_body.normalize();
+        // First-order motor lag, exact for a command held over the step.
+        let tau = self.vehicle.options.motor_time_constant_s;
+        if tau > 0.0 {
+            let a = (-dt / tau).exp();
+            for (rpm, cmd) in self.motor_rpm.iter_mut().zip(&inputs.rpm) {
+                let cmd = cmd.max(0.0);
+                *rpm = cmd + (*rpm - cmd) * a;
+            }
+        }
+        self.step_index += 1;
+        self.state = s;
+        self.check()
+    }
+
+    /// Stops a run whose state is non-finite or past [`limits`].
+    fn check(&self) -> Result<(), ModelError> {
+        let s = &self.state;
+        let t_s = self.t_s();
+        let fail = |message: String| Err(ModelError::Diverged { t_s, message });
+        if !s.is_finite() {
+            return fail("the state is no longer finite (NaN or infinity)".into());
+        }
+        if s.position_nav_m.length() > limits::POSITION_M {
+            return fail(format!("position left the {} m limit", limits::POSITION_M));
+        }
+        if s.velocity_nav_m_s.length() > limits::SPEED_M_S {
+            return fail(format!("speed passed the {} m/s limit", limits::SPEED_M_S));
+        }
+        if s.rate_body_rad_s.length() > limits::RATE_RAD_S {
+            return fail(format!(
+                "body rate passed the {} rad/s limit (the vehicle tumbles)",
+                limits::RATE_RAD_S
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,177 @@
+//! The `tiltlab` binary as a user runs it: CSV layout, determinism, errors.
+#![cfg(feature = "cli")]
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tiltlab"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tiltlab-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn run_writes_the_documented_csv_and_is_bit_identical_twice() {
+    let a = tmp("a.csv");
+    let b = tmp("b.csv");
+    for out in [&a, &b] {
+        let st = bin()
+            .args(["run", "scenarios/issue_example.toml", "--csv"])
+            .arg(out)
+            .status()
+            .unwrap();
+        assert!(st.success());
+    }
+    let text = std::fs::read_to_string(&a).unwrap();
+    assert_eq!(
+        text,
+        std::fs::read_to_string(&b).unwrap(),
+        "two runs differ"
+    );
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        &header[..13],
+        &["t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p", "q", "r"]
+    );
+    assert_eq!(
+        &header[13..20],
+        &[
+            "m1_rpm",
+            "m1_j",
+            "m1_ct",
+            "m1_cp",
+            "m1_thrust",
+            "m1_torque",
+            "m1_v_axial"
+        ]
+    );
+    assert_eq!(header.len(), 13 + 4 * 7);
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 2001);
+    assert_eq!(rows[0][0], 0.0);
+    assert_eq!(rows[2000][0], 2.0);
+    // Thrust at t = 0 is CT rho n^2 D^4 of the constant propeller at 5800 rpm.
+    let n: f64 = 5800.0 / 60.0;
+    assert!((rows[0][17] - 0.115 * 1.225 * n * n * 0.2286f64.powi(4)).abs() < 1e-12);
+}
+
+#[test]
+fn every_n_keeps_the_first_and_last_rows() {
+    let out = tmp("every.csv");
+    assert!(bin()
+        .args([
+            "run",
+            "scenarios/issue_example.toml",
+            "--every",
+            "300",
+            "--csv"
+        ])
+        .arg(&out)
+        .status()
+        .unwrap()
+        .success());
+    let text = std::fs::read_to_string(&out).unwrap();
+    let t: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(t.first(), Some(&"0"));
+    assert_eq!(t.last(), Some(&"2"));
+    assert_eq!(t.len(), 2000 / 300 + 2);
+}
+
+#[test]
+fn errors_are_one_line_naming_file_and_key() {
+    let bad = tmp("bad.toml");
+    std::fs::write(
+        &bad,
+        include_str!("../scenarios/issue_example.toml").replacen("mass_kg = 1.5", "mass_kg = 0", 1),
+    )
+    .unwrap();
+    let out = bin()
+        .args(["run"])
+        .arg(&bad)
+        .args(["--csv", "-"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("bad.toml") && err.contains("vehicle.mass_kg"),
+        "{err}"
+    );
+    let out = bin()
+        .args(["run", "no/such/file.toml", "--csv", "-"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/file.toml"));
+    let out = bin().args(["scenario", "hexa", "yaw"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("hexa"));
+}
+
+#[test]
+fn printed_builtin_scenarios_run() {
+    let out = bin().args(["scenario", "vtail", "yaw"]).output().unwrap();
+    assert!(out.status.success());
+    let file = tmp("vtail-yaw.toml");
+    std::fs::write(&file, &out.stdout).unwrap();
+    let csv = tmp("vtail-yaw.csv");
+    assert!(bin()
+        .arg("run")
+        .arg(&file)
+        .arg("--csv")
+        .arg(&csv)
+        .status()
+        .unwrap()
+        .success());
+}
+
+#[test]
+fn paper_json_reports_the_ratios() {
+    let dir = tmp("paper");
+    let out = bin()
+        .args(["paper", "--json", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "yaw_rate_ratio_vtail_normal",
+        "yaw_rate_ratio_dihedral_normal",
+        "pitch_rate_ratio_vtail_normal",
+        "pitch_rate_ratio_dihedral_normal",
+        "roll_pitch_rate_ratio_vtail",
+    ] {
+        assert!(
+            v[key].as_f64().is_some_and(|x| x.is_finite() && x > 0.0),
+            "{key}: {}",
+            v[key]
+        );
+    }
+    for fig in 4..=9 {
+        let found = std::fs::read_dir(&dir).unwrap().any(|e| {
+            e.unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with(&format!("fig{fig}_"))
+        });
+        assert!(found, "figure {fig} missing");
+    }
+    assert!(dir.join("vtail-yaw.csv").exists());
+}
