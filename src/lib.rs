@@ -5,3 +5,15 @@
 
 pub mod physics;
 pub mod sweep;
+
+#[cfg(feature = "viewer")]
+pub mod app;
+
+#[cfg(all(feature = "viewer", target_arch = "wasm32"))]
+mod web;
+
+#[cfg(all(feature = "viewer", target_arch = "wasm32"))]
+pub use web::WebHandle;
+
+#[cfg(feature = "viewer")]
+pub use eframe::egui;

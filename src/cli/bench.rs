@@ -2,49 +2,18 @@
 
 use std::time::Instant;
 
-use tiltlab::physics::dynamics::State;
 use tiltlab::physics::experiments::{self, Experiment};
 use tiltlab::physics::presets::Preset;
 use tiltlab::physics::propeller::Propeller;
 use tiltlab::physics::scenario::{BaseRpm, Pulse};
-use tiltlab::physics::trim::trim;
-use tiltlab::physics::vehicle::Environment;
-use tiltlab::physics::{Inputs, Simulator};
 
 /// Runs in the sweep.
 pub const SWEEP_RUNS: usize = 10_000;
 
 pub fn run(json: bool, threads: Option<usize>) -> Result<(), String> {
-    let env = Environment::default();
-    let vehicle = Preset::VTail.apc_vehicle();
-    let rpm = trim(&vehicle, &env).map_err(|e| e.to_string())?.rpm;
-    let mut sim = Simulator::new(vehicle, env, 0.001).map_err(|e| e.to_string())?;
-    let inputs = Inputs {
-        rpm: rpm.clone(),
-        ..Default::default()
-    };
-
-    // Two-second flights from trim, restarted so the uncontrolled V-tail never diverges.
-    let mut flight = |steps: u64| -> Result<(), String> {
-        let mut done = 0;
-        while done < steps {
-            sim.reset(State::default(), &rpm);
-            let n = (steps - done).min(2000);
-            for _ in 0..n {
-                sim.step(&inputs).map_err(|e| e.to_string())?;
-            }
-            done += n;
-        }
-        Ok(())
-    };
-    flight(200_000)?;
-    let mut steps = 0u64;
-    let start = Instant::now();
-    while start.elapsed().as_secs_f64() < 2.0 {
-        flight(1_000_000)?;
-        steps += 1_000_000;
-    }
-    let steps_per_s = steps as f64 / start.elapsed().as_secs_f64();
+    let clock = std::time::Instant::now();
+    let steps_per_s =
+        tiltlab::physics::bench::steps_per_second(5_000_000, &|| clock.elapsed().as_secs_f64());
 
     let threads_used = threads.unwrap_or(0);
     let start = Instant::now();

@@ -89,6 +89,15 @@ pub fn run(out: &Path, json_out: bool) -> Result<(), String> {
             json!("apc-9x4.5mr (APC PER3 9x45MR v2022-0915)"),
         );
         obj.insert("figures".into(), json!(figures));
+        let stopped: BTreeMap<String, String> = runs
+            .iter()
+            .filter_map(|r| {
+                r.stopped
+                    .clone()
+                    .map(|m| (format!("{}-{}", r.preset.key(), r.experiment.key()), m))
+            })
+            .collect();
+        obj.insert("stopped".into(), json!(stopped));
         println!("{}", serde_json::Value::Object(obj));
     } else {
         println!(
@@ -111,6 +120,14 @@ pub fn run(out: &Path, json_out: bool) -> Result<(), String> {
         }
         for f in &figures {
             println!("  figure {f}");
+        }
+        for r in runs.iter().filter(|r| r.stopped.is_some()) {
+            println!(
+                "  stopped early: {}-{}: {}",
+                r.preset.key(),
+                r.experiment.key(),
+                r.stopped.as_deref().unwrap_or("")
+            );
         }
     }
     Ok(())
@@ -172,6 +189,14 @@ fn draw(path: &Path, title: &str, panels: &[(String, Vec<Series>)]) -> Result<()
         .map_err(|e| err(e.to_string()))?;
     let areas = root.split_evenly((panels.len(), 1));
     for ((caption, series), area) in panels.iter().zip(areas.iter()) {
+        let series: Vec<Series> = series
+            .iter()
+            .map(|(n, pts, c)| {
+                let stride = pts.len().div_ceil(1500).max(1);
+                (n.clone(), pts.iter().step_by(stride).copied().collect(), *c)
+            })
+            .collect();
+        let series = &series;
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for (_, pts, _) in series {
             for &(x, y) in pts {
@@ -264,6 +289,31 @@ fn write_figures(out: &Path, runs: &[PaperRun]) -> Result<Vec<String>, String> {
             vec![("V-tail roll".into(), airspeed_series(vt(Roll)))],
         ),
     ];
+    let mut figs = figs;
+    // Beyond the paper: the V-tail pitch input with the paper's spins and with every spin reversed.
+    let mut reversed = experiments::scenario(Preset::VTail, Pitch, &Propeller::apc_9x45mr());
+    for m in &mut reversed.vehicle.motors {
+        m.spin = m.spin.reversed();
+    }
+    let (rev, _) = reversed
+        .run_collect(1)
+        .map_err(|e| format!("vtail-pitch, reversed spins: {e}"))?;
+    let q = |r: &[StepRecord]| {
+        r.iter()
+            .map(|x| (x.t_s, x.state.rate_body_rad_s.y))
+            .collect::<Vec<_>>()
+    };
+    figs.push((
+        "extra_vtail_pitch_spins.svg",
+        "V-tail pitch input: pitch rate q with MODEL.md spins and with every spin reversed",
+        vec![(
+            "q (rad/s)".into(),
+            vec![
+                ("MODEL.md spins (M1 M2 cw)".into(), q(vt(Pitch)), COLOURS[1]),
+                ("all spins reversed".into(), q(&rev), COLOURS[0]),
+            ],
+        )],
+    ));
     let mut names = Vec::new();
     for (file, title, panels) in figs {
         draw(&out.join(file), title, &panels)?;

@@ -8,6 +8,7 @@
 //! body b is FRD (x forward, y right, z down) with its origin at the centre
 //! of gravity. Attitude is the unit quaternion `nav_from_body`.
 
+pub mod bench;
 pub mod dynamics;
 pub mod effectiveness;
 pub mod error;

@@ -133,6 +133,11 @@ impl Simulator {
         }
     }
 
+    /// Replaces the state, keeping time and motor speeds (undoing a failed step).
+    pub fn set_state(&mut self, state: State) {
+        self.state = state;
+    }
+
     /// Each motor's output at the start of the last step (or after [`Self::evaluate`]).
     pub fn motor_outputs(&self) -> &[MotorOutput] {
         &self.outputs

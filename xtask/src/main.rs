@@ -1,1 +1,424 @@
-fn main() {}
+//! Build tasks: `cargo xtask web` builds the site into `dist/`,
+//! `cargo xtask serve [--port N]` builds it and serves it on 127.0.0.1.
+//!
+//! The wasm32 target comes from rustup where it is installed; otherwise from
+//! Debian's rustc-web with the std sources (built with `-Zbuild-std`, see
+//! shared TOOLCHAIN.md). Where neither is there, it tries to set one up and
+//! otherwise stops naming exactly what is missing.
+
+use std::io::{BufRead, BufReader, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::{Duration, Instant};
+
+const TARGET: &str = "wasm32-unknown-unknown";
+const WASM_TARGET_DIR: &str = "target-wasm";
+/// The wasm-bindgen version; must equal the `wasm-bindgen` pin in the root Cargo.toml.
+const WASM_BINDGEN: &str = "0.2.130";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("web") => build_web(&args[1..]).map(|_| ()),
+        Some("serve") => serve_cmd(&args[1..]),
+        _ => Err("usage: cargo xtask web [--no-opt] | cargo xtask serve [--port 8080] [--no-build] [--no-opt]".into()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
+/// How to build for wasm32 on this machine.
+enum Toolchain {
+    /// rustup with the wasm32 target installed.
+    Rustup,
+    /// Debian's rustc-web + rust-web-src: build std from source.
+    DebianBuildStd,
+}
+
+fn run_status(cmd: &mut Command) -> bool {
+    cmd.status().map(|s| s.success()).unwrap_or(false)
+}
+
+fn rustup_has_target() -> bool {
+    Command::new("rustup")
+        .args(["target", "list", "--installed"])
+        .output()
+        .map(|o| {
+            String::from_utf8_lossy(&o.stdout)
+                .lines()
+                .any(|l| l.trim() == TARGET)
+        })
+        .unwrap_or(false)
+}
+
+fn debian_ready() -> bool {
+    Path::new("/usr/lib/rustlib/src/rust/library/std").is_dir()
+        && Path::new("/usr/bin/cargo").exists()
+        && Path::new("/usr/bin/rustc").exists()
+        && which("wasm-ld")
+}
+
+fn which(tool: &str) -> bool {
+    std::env::var_os("PATH")
+        .map(|p| std::env::split_paths(&p).any(|d| d.join(tool).is_file()))
+        .unwrap_or(false)
+}
+
+/// Runs a command with a time limit; false on failure or timeout.
+fn run_with_timeout(cmd: &mut Command, limit: Duration) -> bool {
+    let Ok(mut child) = cmd.spawn() else {
+        return false;
+    };
+    let start = Instant::now();
+    loop {
+        match child.try_wait() {
+            Ok(Some(status)) => return status.success(),
+            Ok(None) if start.elapsed() < limit => std::thread::sleep(Duration::from_millis(200)),
+            _ => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return false;
+            }
+        }
+    }
+}
+
+fn toolchain() -> Result<Toolchain, String> {
+    if rustup_has_target() {
+        return Ok(Toolchain::Rustup);
+    }
+    if debian_ready() {
+        return Ok(Toolchain::DebianBuildStd);
+    }
+    if which("rustup") {
+        eprintln!("xtask: installing the {TARGET} target with rustup (up to 2 minutes)...");
+        if run_with_timeout(
+            Command::new("rustup").args(["target", "add", TARGET]),
+            Duration::from_secs(120),
+        ) && rustup_has_target()
+        {
+            return Ok(Toolchain::Rustup);
+        }
+        eprintln!("xtask: rustup could not install {TARGET}; trying Debian's rustc-web");
+    }
+    let is_root = Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| o.stdout.starts_with(b"0"))
+        .unwrap_or(false);
+    if is_root && which("apt-get") {
+        eprintln!("xtask: apt-get install rustc-web cargo-web rust-web-src lld ...");
+        let _ = run_status(Command::new("apt-get").arg("update").arg("-qq"));
+        let ok = run_status(
+            Command::new("apt-get")
+                .args([
+                    "install",
+                    "-y",
+                    "-qq",
+                    "rustc-web",
+                    "cargo-web",
+                    "rust-web-src",
+                    "lld",
+                ])
+                .env("DEBIAN_FRONTEND", "noninteractive"),
+        );
+        if ok && debian_ready() {
+            return Ok(Toolchain::DebianBuildStd);
+        }
+    }
+    Err(format!(
+        "no Rust toolchain for {TARGET} here. Either `rustup target add {TARGET}`, \
+         or (Debian 12) as root: `apt-get install rustc-web cargo-web rust-web-src lld` \
+         (gives /usr/bin/cargo, /usr/lib/rustlib/src/rust and wasm-ld)"
+    ))
+}
+
+fn build_wasm(root: &Path) -> Result<PathBuf, String> {
+    let tc = toolchain()?;
+    let mut cmd;
+    match tc {
+        Toolchain::Rustup => {
+            cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+            cmd.args([
+                "build",
+                "--lib",
+                "--target",
+                TARGET,
+                "--profile",
+                "web",
+                "--target-dir",
+                WASM_TARGET_DIR,
+                "--no-default-features",
+                "--features",
+                "viewer",
+            ]);
+        }
+        Toolchain::DebianBuildStd => {
+            cmd = Command::new("/usr/bin/cargo");
+            let path = std::env::var("PATH").unwrap_or_default();
+            cmd.args([
+                "build",
+                "--lib",
+                "--target",
+                TARGET,
+                "--profile",
+                "web",
+                "--target-dir",
+                WASM_TARGET_DIR,
+                "--no-default-features",
+                "--features",
+                "viewer",
+                "-Zbuild-std=std,panic_abort",
+            ])
+            .env("PATH", format!("/usr/bin:{path}"))
+            .env("RUSTC", "/usr/bin/rustc")
+            .env("RUSTC_BOOTSTRAP", "1")
+            .env("CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER", "wasm-ld")
+            .env_remove("RUSTUP_TOOLCHAIN")
+            .env_remove("RUSTC_WRAPPER");
+        }
+    }
+    cmd.current_dir(root).env_remove("CARGO_TARGET_DIR");
+    eprintln!(
+        "xtask: building the wasm library ({})",
+        match tc {
+            Toolchain::Rustup => "rustup target",
+            Toolchain::DebianBuildStd => "Debian rustc-web, -Zbuild-std",
+        }
+    );
+    if !run_status(&mut cmd) {
+        return Err("the wasm build failed (see the compiler output above)".into());
+    }
+    Ok(root
+        .join(WASM_TARGET_DIR)
+        .join(TARGET)
+        .join("web")
+        .join("tiltlab.wasm"))
+}
+
+fn check_bindgen_pin(root: &Path) -> Result<(), String> {
+    let toml =
+        std::fs::read_to_string(root.join("Cargo.toml")).map_err(|e| format!("Cargo.toml: {e}"))?;
+    let pin = format!("wasm-bindgen = \"={WASM_BINDGEN}\"");
+    if toml.contains(&pin) {
+        Ok(())
+    } else {
+        Err(format!(
+            "Cargo.toml must pin `{pin}` to match xtask's wasm-bindgen-cli-support"
+        ))
+    }
+}
+
+fn gzip_len(bytes: &[u8]) -> usize {
+    let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+    let _ = e.write_all(bytes);
+    e.finish().map(|v| v.len()).unwrap_or(0)
+}
+
+/// Finds a working wasm-opt (binaryen >= 110; Debian's 108 breaks the module).
+fn wasm_opt(root: &Path) -> Option<PathBuf> {
+    let local = root.join("node_modules/.bin/wasm-opt");
+    let candidates = [local, PathBuf::from("wasm-opt")];
+    candidates.into_iter().find(|c| {
+        Command::new(c)
+            .arg("--version")
+            .output()
+            .ok()
+            .and_then(|o| {
+                let v = String::from_utf8_lossy(&o.stdout).to_string();
+                v.split_whitespace().find_map(|w| w.parse::<u32>().ok())
+            })
+            .is_some_and(|v| v >= 110)
+    })
+}
+
+fn build_web(args: &[String]) -> Result<PathBuf, String> {
+    let root = root();
+    check_bindgen_pin(&root)?;
+    let wasm = build_wasm(&root)?;
+    let dist = root.join("dist");
+    let _ = std::fs::remove_dir_all(&dist);
+    std::fs::create_dir_all(&dist).map_err(|e| format!("dist: {e}"))?;
+    eprintln!("xtask: wasm-bindgen {WASM_BINDGEN}");
+    let mut b = wasm_bindgen_cli_support::Bindgen::new();
+    b.input_path(&wasm).out_name("tiltlab").typescript(false);
+    b.web(true).map_err(|e| e.to_string())?;
+    b.omit_default_module_path(false);
+    b.generate(&dist)
+        .map_err(|e| format!("wasm-bindgen: {e}"))?;
+    let bg = dist.join("tiltlab_bg.wasm");
+    if args.iter().any(|a| a == "--no-opt") {
+        eprintln!("xtask: skipping wasm-opt (--no-opt)");
+    } else if let Some(opt) = wasm_opt(&root) {
+        eprintln!("xtask: {} -Oz", opt.display());
+        let tmp = dist.join("tiltlab_opt.wasm");
+        let ok = run_status(
+            Command::new(&opt)
+                .arg("-Oz")
+                .arg("--enable-bulk-memory")
+                .arg("--enable-nontrapping-float-to-int")
+                .arg("--enable-sign-ext")
+                .arg("--enable-mutable-globals")
+                .arg(&bg)
+                .arg("-o")
+                .arg(&tmp),
+        );
+        if ok {
+            std::fs::rename(&tmp, &bg).map_err(|e| e.to_string())?;
+        } else {
+            eprintln!("xtask: wasm-opt failed; keeping the unoptimised module");
+        }
+    } else {
+        eprintln!("xtask: no wasm-opt >= 110 found (`npm install binaryen@132` gives one); the module is not size-optimised");
+    }
+    for f in ["index.html"] {
+        std::fs::copy(root.join(f), dist.join(f)).map_err(|e| format!("{f}: {e}"))?;
+    }
+    let web = root.join("web");
+    if let Ok(entries) = std::fs::read_dir(&web) {
+        for e in entries.flatten() {
+            if e.path().is_file() {
+                std::fs::copy(e.path(), dist.join(e.file_name()))
+                    .map_err(|err| format!("{}: {err}", e.path().display()))?;
+            }
+        }
+    }
+    // What the page downloads.
+    let mut total = 0;
+    let mut total_gz = 0;
+    let mut report = Vec::new();
+    let mut files: Vec<_> = std::fs::read_dir(&dist)
+        .map_err(|e| e.to_string())?
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    files.sort();
+    for p in files {
+        let bytes = std::fs::read(&p).map_err(|e| e.to_string())?;
+        let gz = gzip_len(&bytes);
+        total += bytes.len();
+        total_gz += gz;
+        report.push(format!(
+            "  {:<24} {:>10} B raw {:>10} B gzip",
+            p.file_name().unwrap_or_default().to_string_lossy(),
+            bytes.len(),
+            gz
+        ));
+    }
+    for l in &report {
+        eprintln!("{l}");
+    }
+    eprintln!(
+        "  {:<24} {:>10} B raw {:>10} B gzip ({:.2} MB gzip; budget 2.00 MB)",
+        "total",
+        total,
+        total_gz,
+        total_gz as f64 / 1e6
+    );
+    std::fs::write(
+        dist.join("size.json"),
+        format!("{{\"raw_bytes\": {total}, \"gzip_bytes\": {total_gz}}}\n"),
+    )
+    .map_err(|e| e.to_string())?;
+    eprintln!("xtask: site built in {}", dist.display());
+    Ok(dist)
+}
+
+fn serve_cmd(args: &[String]) -> Result<(), String> {
+    let mut port = 8080u16;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if a == "--port" {
+            let v = it.next().ok_or("--port needs a number")?;
+            port = v
+                .parse()
+                .map_err(|_| format!("--port: not a port number: {v}"))?;
+        }
+    }
+    let dist = if args.iter().any(|a| a == "--no-build") {
+        root().join("dist")
+    } else {
+        build_web(args)?
+    };
+    if !dist.join("index.html").exists() {
+        return Err(format!(
+            "{} has no index.html: run `cargo xtask web` first",
+            dist.display()
+        ));
+    }
+    let listener =
+        TcpListener::bind(("127.0.0.1", port)).map_err(|e| format!("127.0.0.1:{port}: {e}"))?;
+    eprintln!(
+        "xtask: serving {} on http://127.0.0.1:{port}/ (Ctrl-C stops)",
+        dist.display()
+    );
+    for stream in listener.incoming().flatten() {
+        let dist = dist.clone();
+        std::thread::spawn(move || {
+            let _ = handle(stream, &dist);
+        });
+    }
+    Ok(())
+}
+
+fn content_type(path: &Path) -> &'static str {
+    match path.extension().and_then(|e| e.to_str()).unwrap_or("") {
+        "html" => "text/html; charset=utf-8",
+        "js" => "text/javascript; charset=utf-8",
+        "wasm" => "application/wasm",
+        "json" => "application/json",
+        "css" => "text/css",
+        "png" => "image/png",
+        "svg" => "image/svg+xml",
+        "toml" => "text/plain; charset=utf-8",
+        _ => "application/octet-stream",
+    }
+}
+
+fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
+    stream.set_read_timeout(Some(Duration::from_secs(10)))?;
+    let mut reader = BufReader::new(stream.try_clone()?);
+    let mut request = String::new();
+    reader.read_line(&mut request)?;
+    loop {
+        let mut line = String::new();
+        if reader.read_line(&mut line)? == 0 || line == "\r\n" || line == "\n" {
+            break;
+        }
+    }
+    let mut parts = request.split_whitespace();
+    let method = parts.next().unwrap_or("");
+    let target = parts.next().unwrap_or("/");
+    let path = target.split(['?', '#']).next().unwrap_or("/");
+    let rel = path.trim_start_matches('/');
+    let rel = if rel.is_empty() { "index.html" } else { rel };
+    let safe = !rel.split('/').any(|c| c == ".." || c.is_empty());
+    let file = dist.join(rel);
+    let (status, body, ctype) = match (method, safe, std::fs::read(&file)) {
+        ("GET" | "HEAD", true, Ok(b)) => ("200 OK", b, content_type(&file)),
+        ("GET" | "HEAD", _, _) => ("404 Not Found", b"not found\n".to_vec(), "text/plain"),
+        _ => (
+            "405 Method Not Allowed",
+            b"GET only\n".to_vec(),
+            "text/plain",
+        ),
+    };
+    write!(stream, "HTTP/1.1 {status}\r\nContent-Type: {ctype}\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n", body.len())?;
+    if method != "HEAD" {
+        stream.write_all(&body)?;
+    }
+    stream.flush()
+}

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Tiltlab's whole test suite, from a fresh clone: set-up, native tests
+# (physics, CLI, headless rendering, UI), the physics with the viewer off,
+# the web build and the browser tests in headless Chromium.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+start=$(date +%s)
+stamp() { echo "== [$(( $(date +%s) - start )) s] $*"; }
+
+stamp "setup"
+bash scripts/setup.sh
+
+stamp "cargo test (native: physics, CLI, rendering, UI)"
+cargo test --workspace --all-targets
+
+stamp "cargo test --no-default-features (physics without the viewer)"
+cargo test --no-default-features --tests
+
+stamp "web build (cargo xtask web)"
+cargo xtask web
+
+stamp "browser tests (headless Chromium)"
+node --test --test-reporter=spec tests/browser/
+
+stamp "all tests passed"

@@ -1,0 +1,272 @@
+//! The app's editable configuration: what the sliders set. It is plain data
+//! (serde) so it can be saved, restored, shared and set from JavaScript, and it
+//! turns into a physics [`Vehicle`] through one checked conversion.
+
+use serde::{Deserialize, Serialize};
+
+use crate::physics::presets::{
+    Preset, ARM_M, INERTIA_KG_M2, MASS_KG, MOTOR_LAYOUT, ROTOR_INERTIA_KG_M2,
+};
+use crate::physics::propeller::Propeller;
+use crate::physics::vehicle::{Motor, Options, Spin, Vehicle, MAX_TILT_DEG};
+use crate::physics::ModelError;
+
+/// One motor's settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorConfig {
+    /// `[beta_x, beta_y]`, deg (MODEL.md signs).
+    pub tilt_deg: [f64; 2],
+    /// `"cw"` or `"ccw"` seen from above.
+    pub spin: String,
+    /// Command offset from the base speed, rpm.
+    pub delta_rpm: f64,
+}
+
+/// Everything the panels edit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LiveConfig {
+    /// `normal`, `dihedral`, `vtail` or `custom`.
+    pub preset: String,
+    pub mass_kg: f64,
+    pub inertia_kg_m2: [f64; 3],
+    /// Arm length in x and in y, m (motor i sits at the paper's layout times this).
+    pub arm_m: f64,
+    /// Common speed command, rpm.
+    pub base_rpm: f64,
+    pub motors: Vec<MotorConfig>,
+}
+
+impl LiveConfig {
+    /// A preset on the Table 1 vehicle, commands at zero (press Trim to hover).
+    pub fn preset(p: Preset) -> Self {
+        let tilts = p.tilts_deg();
+        Self {
+            preset: p.key().into(),
+            mass_kg: MASS_KG,
+            inertia_kg_m2: INERTIA_KG_M2,
+            arm_m: ARM_M,
+            base_rpm: 0.0,
+            motors: MOTOR_LAYOUT
+                .iter()
+                .zip(tilts)
+                .map(|(&(_, spin), tilt_deg)| MotorConfig {
+                    tilt_deg,
+                    spin: spin.as_str().into(),
+                    delta_rpm: 0.0,
+                })
+                .collect(),
+        }
+    }
+
+    /// Sets tilts and spins to a preset's, keeping mass, inertia and commands.
+    pub fn apply_preset(&mut self, p: Preset) {
+        let fresh = Self::preset(p);
+        for (m, f) in self.motors.iter_mut().zip(fresh.motors) {
+            m.tilt_deg = f.tilt_deg;
+            m.spin = f.spin;
+        }
+        self.preset = p.key().into();
+    }
+
+    /// After an edit: `custom` unless the tilts and spins equal a preset's.
+    pub fn classify(&mut self) {
+        self.preset = Preset::ALL
+            .into_iter()
+            .find(|&p| {
+                let f = Self::preset(p);
+                f.motors
+                    .iter()
+                    .zip(&self.motors)
+                    .all(|(a, b)| a.tilt_deg == b.tilt_deg && a.spin == b.spin)
+            })
+            .map_or("custom", |p| p.key())
+            .into();
+    }
+
+    /// Per-motor speed commands, rpm.
+    pub fn rpm_commands(&self) -> Vec<f64> {
+        self.motors
+            .iter()
+            .map(|m| self.base_rpm + m.delta_rpm)
+            .collect()
+    }
+
+    /// Sets the commands to speeds `rpm`: the base becomes their mean.
+    pub fn set_rpm_commands(&mut self, rpm: &[f64]) {
+        let n = rpm.len().min(self.motors.len());
+        if n == 0 {
+            return;
+        }
+        let mean = rpm[..n].iter().sum::<f64>() / n as f64;
+        self.base_rpm = mean;
+        for (m, r) in self.motors.iter_mut().zip(rpm) {
+            m.delta_rpm = r - mean;
+        }
+    }
+
+    /// The physics vehicle, every value checked (errors name the field).
+    pub fn to_vehicle(&self) -> Result<Vehicle, ModelError> {
+        if self.motors.len() != MOTOR_LAYOUT.len() {
+            return Err(ModelError::invalid(
+                "motors",
+                format!(
+                    "the app flies {} motors, got {}",
+                    MOTOR_LAYOUT.len(),
+                    self.motors.len()
+                ),
+            ));
+        }
+        crate::physics::error::positive("arm_m", self.arm_m)?;
+        if self.arm_m > 5.0 {
+            return Err(ModelError::invalid(
+                "arm_m",
+                format!("must be at most 5 m, got {}", self.arm_m),
+            ));
+        }
+        crate::physics::error::finite("base_rpm", self.base_rpm)?;
+        let prop = Propeller::apc_9x45mr();
+        let mut motors = Vec::new();
+        for (i, (m, &(p, _))) in self.motors.iter().zip(MOTOR_LAYOUT.iter()).enumerate() {
+            for k in 0..2 {
+                let t = crate::physics::error::finite(
+                    &format!("motors[{i}].tilt_deg[{k}]"),
+                    m.tilt_deg[k],
+                )?;
+                if t.abs() > MAX_TILT_DEG {
+                    return Err(ModelError::invalid(
+                        format!("motors[{i}].tilt_deg[{k}]"),
+                        format!("must be within +-{MAX_TILT_DEG} deg, got {t}"),
+                    ));
+                }
+            }
+            crate::physics::error::finite(&format!("motors[{i}].delta_rpm"), m.delta_rpm)?;
+            let spin = match m.spin.as_str() {
+                "cw" => Spin::Cw,
+                "ccw" => Spin::Ccw,
+                other => {
+                    return Err(ModelError::invalid(
+                        format!("motors[{i}].spin"),
+                        format!("must be \"cw\" or \"ccw\", got \"{other}\""),
+                    ))
+                }
+            };
+            motors.push(Motor {
+                position_body_m: glam::DVec3::new(p[0] * self.arm_m, p[1] * self.arm_m, 0.0),
+                tilt_x_rad: m.tilt_deg[0].to_radians(),
+                tilt_y_rad: m.tilt_deg[1].to_radians(),
+                spin,
+                propeller: prop.clone(),
+            });
+        }
+        let v = Vehicle {
+            mass_kg: self.mass_kg,
+            inertia_kg_m2: glam::DVec3::from_array(self.inertia_kg_m2),
+            rotor_inertia_kg_m2: ROTOR_INERTIA_KG_M2,
+            motors,
+            options: Options::default(),
+        };
+        v.validate()?;
+        Ok(v)
+    }
+}
+
+/// A partial update, as `window.tiltlab.setConfig(json)` takes it. Every
+/// field is optional; unknown fields are refused.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConfigPatch {
+    pub preset: Option<String>,
+    /// Per-motor `[beta_x, beta_y]`, deg.
+    pub tilt_deg: Option<Vec<[f64; 2]>>,
+    /// Per-motor speed commands, rpm.
+    pub rpm: Option<Vec<f64>>,
+    pub base_rpm: Option<f64>,
+    pub spin: Option<Vec<String>>,
+    pub mass_kg: Option<f64>,
+    pub inertia_kg_m2: Option<[f64; 3]>,
+    pub arm_m: Option<f64>,
+    pub paused: Option<bool>,
+    pub time_scale: Option<f64>,
+    /// `true`: hold the trim speeds.
+    pub trim: Option<bool>,
+}
+
+impl ConfigPatch {
+    /// Parses JSON, naming the field of any error.
+    pub fn from_json(text: &str) -> Result<Self, String> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            if path == "." {
+                format!("config: {inner}")
+            } else {
+                format!("{path}: {inner}")
+            }
+        })
+    }
+
+    /// Applies the configuration part to `config` (a copy is checked by the caller).
+    pub fn apply_to(&self, config: &mut LiveConfig) -> Result<(), String> {
+        let n = config.motors.len();
+        let check_len = |field: &str, len: usize| {
+            if len == n {
+                Ok(())
+            } else {
+                Err(format!("{field}: needs {n} values, got {len}"))
+            }
+        };
+        if let Some(p) = &self.preset {
+            if p != "custom" {
+                let preset = Preset::from_key(p).ok_or_else(|| {
+                    format!("preset: unknown preset \"{p}\" (normal, dihedral, vtail)")
+                })?;
+                config.apply_preset(preset);
+            }
+        }
+        if let Some(t) = &self.tilt_deg {
+            check_len("tilt_deg", t.len())?;
+            for (m, t) in config.motors.iter_mut().zip(t) {
+                m.tilt_deg = *t;
+            }
+        }
+        if let Some(s) = &self.spin {
+            check_len("spin", s.len())?;
+            for (m, s) in config.motors.iter_mut().zip(s) {
+                m.spin = s.clone();
+            }
+        }
+        if let Some(b) = self.base_rpm {
+            config.base_rpm = b;
+        }
+        if let Some(r) = &self.rpm {
+            check_len("rpm", r.len())?;
+            for (k, x) in r.iter().enumerate() {
+                if !x.is_finite() || *x < 0.0 || *x > 100_000.0 {
+                    return Err(format!("rpm[{k}]: must be within 0..100000, got {x}"));
+                }
+            }
+            config.set_rpm_commands(r);
+        }
+        if let Some(m) = self.mass_kg {
+            config.mass_kg = m;
+        }
+        if let Some(i) = self.inertia_kg_m2 {
+            config.inertia_kg_m2 = i;
+        }
+        if let Some(a) = self.arm_m {
+            config.arm_m = a;
+        }
+        if self.tilt_deg.is_some() || self.spin.is_some() {
+            config.classify();
+        }
+        if let Some(t) = self.time_scale {
+            if !(0.1..=4.0).contains(&t) {
+                return Err(format!("time_scale: must be within 0.1..4, got {t}"));
+            }
+        }
+        Ok(())
+    }
+}

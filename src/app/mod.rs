@@ -1,0 +1,585 @@
+//! The interactive app (native window and browser): panels, the wgpu 3D view
+//! and live plots, all driving the one physics core through [`live::LiveSim`].
+
+pub mod camera;
+pub mod config;
+pub mod live;
+pub mod render;
+pub mod scene;
+
+use std::sync::Arc;
+
+use eframe::egui_wgpu::wgpu;
+use egui::{Color32, RichText};
+use egui_plot::{Legend, Line, Plot, PlotPoints};
+
+use crate::physics::experiments::Experiment;
+use crate::physics::presets::Preset;
+use camera::{render_from_nav, OrbitCamera};
+use config::LiveConfig;
+use live::LiveSim;
+use render::{SceneCallback, SceneRenderer};
+use scene::SceneOptions;
+
+/// The storage key of the saved session.
+const STORAGE_KEY: &str = "tiltlab-session";
+
+/// How the app was started.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AppOptions {
+    /// Depth format of eframe's render pass (None: no depth buffer, as in kittest).
+    pub depth_format: Option<wgpu::TextureFormat>,
+    /// Restore the saved session from eframe's storage.
+    pub restore: bool,
+}
+
+impl Default for AppOptions {
+    fn default() -> Self {
+        Self {
+            depth_format: Some(render::DEPTH_FORMAT),
+            restore: true,
+        }
+    }
+}
+
+/// What is saved between sessions.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Session {
+    config: LiveConfig,
+    camera: OrbitCamera,
+    scene: SceneOptions,
+}
+
+/// Frame-time figures (update plus paint), ms.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct FrameStats {
+    pub frames: usize,
+    pub median_ms: f64,
+    pub p95_ms: f64,
+    pub max_ms: f64,
+}
+
+/// The Tiltlab app.
+pub struct TiltlabApp {
+    pub live: LiveSim,
+    pub camera: OrbitCamera,
+    pub scene: SceneOptions,
+    backend: String,
+    has_renderer: bool,
+    frame_ms: std::collections::VecDeque<f64>,
+    last_time_s: Option<f64>,
+    /// The number of frames drawn.
+    pub frames: u64,
+}
+
+impl TiltlabApp {
+    /// Creates the app, its GPU resources, and restores the last session.
+    pub fn new(cc: &eframe::CreationContext<'_>, options: AppOptions) -> Self {
+        let mut backend = "none".to_owned();
+        let mut has_renderer = false;
+        if let Some(rs) = cc.wgpu_render_state.as_ref() {
+            let renderer = SceneRenderer::new(&rs.device, rs.target_format, options.depth_format);
+            rs.renderer.write().callback_resources.insert(renderer);
+            backend = format!("{:?}", rs.adapter.get_info().backend).to_lowercase();
+            has_renderer = true;
+        }
+        let mut app = Self {
+            live: LiveSim::new(Preset::VTail),
+            camera: OrbitCamera::default(),
+            scene: SceneOptions::default(),
+            backend,
+            has_renderer,
+            frame_ms: Default::default(),
+            last_time_s: None,
+            frames: 0,
+        };
+        if options.restore {
+            if let Some(session) = cc
+                .storage
+                .and_then(|s| eframe::get_value::<Session>(s, STORAGE_KEY))
+            {
+                app.restore(session);
+            }
+        }
+        cc.egui_ctx.set_theme(egui::Theme::Dark);
+        let mut style = (*cc.egui_ctx.global_style()).clone();
+        style.animation_time = 0.0;
+        cc.egui_ctx.set_global_style(style);
+        app
+    }
+
+    fn restore(&mut self, s: Session) {
+        match LiveSim::from_config(s.config) {
+            Ok(live) => {
+                self.live = live;
+                self.camera = s.camera;
+                self.scene = s.scene;
+            }
+            Err(e) => {
+                self.live.notice = Some(format!(
+                    "the saved session was refused ({e}); started fresh"
+                ))
+            }
+        }
+    }
+
+    /// The graphics backend in use (`vulkan`, `gl`, `browserwebgpu`, ...).
+    pub fn backend(&self) -> &str {
+        &self.backend
+    }
+
+    /// Median, p95 and max of the recent frames' update + paint time.
+    pub fn frame_stats(&self) -> FrameStats {
+        let mut v: Vec<f64> = self.frame_ms.iter().copied().collect();
+        if v.is_empty() {
+            return FrameStats::default();
+        }
+        v.sort_by(f64::total_cmp);
+        let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+        FrameStats {
+            frames: v.len(),
+            median_ms: q(0.5),
+            p95_ms: q(0.95),
+            max_ms: v[v.len() - 1],
+        }
+    }
+
+    /// `window.tiltlab.getState()`.
+    pub fn state_json(&self) -> String {
+        self.live.state_json(&self.backend).to_string()
+    }
+
+    fn controls_ui(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Tiltlab");
+        ui.label(RichText::new("Tilted-motor quadcopter, live").weak());
+        ui.separator();
+
+        ui.horizontal(|ui| {
+            let label = if self.live.paused { "Run" } else { "Pause" };
+            if ui.button(label).clicked() {
+                self.live.paused = !self.live.paused;
+            }
+            if ui
+                .button("Step")
+                .on_hover_text("One 1 ms physics step")
+                .clicked()
+            {
+                self.live.paused = true;
+                self.live.step_once();
+            }
+            if ui.button("Reset").clicked() {
+                self.live.reset();
+            }
+        });
+        ui.add(
+            egui::Slider::new(&mut self.live.time_scale, 0.1..=4.0)
+                .logarithmic(true)
+                .text("time scale")
+                .suffix("x"),
+        );
+        ui.label(format!("t = {:.3} s", self.live.t_s()));
+        if self.live.behind_s > 0.0 {
+            ui.colored_label(
+                Color32::from_rgb(230, 160, 0),
+                format!("fell behind real time: {:.2} s dropped", self.live.behind_s),
+            );
+        }
+        if let Some(n) = &self.live.notice {
+            ui.colored_label(Color32::from_rgb(230, 80, 60), n);
+        }
+        ui.separator();
+
+        let mut config = self.live.config.clone();
+        let mut changed = false;
+        ui.horizontal(|ui| {
+            ui.label("Preset");
+            for p in Preset::ALL {
+                if ui
+                    .selectable_label(config.preset == p.key(), p.label())
+                    .clicked()
+                {
+                    config.apply_preset(p);
+                    changed = true;
+                }
+            }
+            ui.label(
+                RichText::new(if config.preset == "custom" {
+                    "custom"
+                } else {
+                    ""
+                })
+                .italics(),
+            );
+        });
+
+        ui.collapsing("Manoeuvres (paper, from trim)", |ui| {
+            ui.horizontal_wrapped(|ui| {
+                for e in [
+                    Experiment::Yaw,
+                    Experiment::Pitch,
+                    Experiment::Roll,
+                    Experiment::Disturbance,
+                ] {
+                    if ui.button(e.key()).clicked() {
+                        self.live.start_manoeuvre(e);
+                    }
+                }
+            });
+            if let Some(e) = self.live.manoeuvre() {
+                ui.label(format!(
+                    "replaying {} (input at {} s)",
+                    e.key(),
+                    e.input_start_s()
+                ));
+            }
+            if let Some(p) = self.live.last_peak {
+                let axis = ["p (roll)", "q (pitch)", "r (yaw)"][p.axis];
+                ui.label(
+                    RichText::new(format!("peak |{axis}| = {:.4} rad/s", p.peak_rate_rad_s))
+                        .strong(),
+                );
+            }
+        });
+        // The manoeuvre may have changed the configuration (trim, mass).
+        if !changed {
+            config = self.live.config.clone();
+        }
+
+        ui.collapsing("Motor speeds", |ui| {
+            if ui.button("Trim (hover level and still)").clicked() {
+                self.live.trim();
+                config = self.live.config.clone();
+            }
+            changed |= ui
+                .add(egui::Slider::new(&mut config.base_rpm, 0.0..=12000.0).text("base rpm"))
+                .changed();
+            for (i, m) in config.motors.iter_mut().enumerate() {
+                changed |= ui
+                    .add(
+                        egui::Slider::new(&mut m.delta_rpm, -3000.0..=3000.0)
+                            .text(format!("M{} Δrpm", i + 1)),
+                    )
+                    .changed();
+            }
+        });
+        egui::CollapsingHeader::new("Tilts and spins")
+            .default_open(true)
+            .show(ui, |ui| {
+                for (i, m) in config.motors.iter_mut().enumerate() {
+                    ui.horizontal(|ui| {
+                        ui.label(format!("M{}", i + 1));
+                        let cw = m.spin == "cw";
+                        if ui
+                            .selectable_label(cw, if cw { "cw" } else { "ccw" })
+                            .on_hover_text("spin seen from above; click to reverse")
+                            .clicked()
+                        {
+                            m.spin = if cw { "ccw".into() } else { "cw".into() };
+                            changed = true;
+                        }
+                    });
+                    changed |= ui
+                        .add(
+                            egui::Slider::new(&mut m.tilt_deg[0], -45.0..=45.0)
+                                .text(format!("M{} βx°", i + 1)),
+                        )
+                        .changed();
+                    changed |= ui
+                        .add(
+                            egui::Slider::new(&mut m.tilt_deg[1], -45.0..=45.0)
+                                .text(format!("M{} βy°", i + 1)),
+                        )
+                        .changed();
+                }
+            });
+        ui.collapsing("Vehicle", |ui| {
+            changed |= ui
+                .add(egui::Slider::new(&mut config.mass_kg, 0.2..=5.0).text("mass kg"))
+                .changed();
+            for (k, axis) in ["Ixx", "Iyy", "Izz"].iter().enumerate() {
+                changed |= ui
+                    .add(
+                        egui::Slider::new(&mut config.inertia_kg_m2[k], 0.001..=0.1)
+                            .logarithmic(true)
+                            .text(format!("{axis} kg m²")),
+                    )
+                    .changed();
+            }
+            changed |= ui
+                .add(egui::Slider::new(&mut config.arm_m, 0.05..=0.5).text("arm m"))
+                .changed();
+        });
+        if changed {
+            config.classify();
+            if let Err(e) = self.live.set_config(config) {
+                self.live.notice = Some(e);
+            }
+        }
+        ui.collapsing("View", |ui| {
+            ui.checkbox(&mut self.camera.follow, "follow the vehicle");
+            ui.checkbox(&mut self.scene.show_drag_torque, "drag-torque vectors");
+            ui.checkbox(&mut self.scene.show_axes, "body axes");
+            ui.checkbox(&mut self.scene.show_grid, "ground grid");
+            ui.checkbox(&mut self.scene.show_trail, "flight path");
+            ui.add(
+                egui::Slider::new(&mut self.scene.thrust_scale_m_per_n, 0.01..=0.2)
+                    .text("thrust arrow m/N"),
+            );
+        });
+        ui.separator();
+        ui.label(RichText::new(format!("backend: {}", self.backend)).weak());
+        ui.label(
+            RichText::new(
+                "yellow: thrust per motor · magenta: resultant · orange/teal: cw/ccw rotors",
+            )
+            .weak()
+            .small(),
+        );
+    }
+
+    fn plots_ui(&self, ui: &mut egui::Ui) {
+        let h = &self.live.history;
+        let series = |f: &dyn Fn(&live::Sample) -> f64| -> Vec<[f64; 2]> {
+            h.iter().map(|s| [s.t_s, f(s)]).collect()
+        };
+        let link = egui::Id::unique("tiltlab-plots");
+        let height = ((ui.available_height() - 20.0) / 2.0).max(80.0);
+        ui.columns(2, |cols| {
+            Plot::new("angles")
+                .height(height)
+                .include_y(-0.05)
+                .include_y(0.05)
+                .legend(Legend::default())
+                .link_axis(link, [true, false])
+                .x_axis_label("t (s)")
+                .show(&mut cols[0], |p| {
+                    for (k, name) in ["roll φ rad", "pitch θ rad", "yaw ψ rad"]
+                        .iter()
+                        .enumerate()
+                    {
+                        p.line(Line::new(
+                            *name,
+                            PlotPoints::from(series(&|s| s.euler_rad[k])),
+                        ));
+                    }
+                });
+            Plot::new("rates")
+                .height(height)
+                .include_y(-0.1)
+                .include_y(0.1)
+                .legend(Legend::default())
+                .link_axis(link, [true, false])
+                .x_axis_label("t (s)")
+                .show(&mut cols[1], |p| {
+                    for (k, name) in ["p rad/s", "q rad/s", "r rad/s"].iter().enumerate() {
+                        p.line(Line::new(
+                            *name,
+                            PlotPoints::from(series(&|s| s.rate_rad_s[k])),
+                        ));
+                    }
+                });
+        });
+        ui.columns(3, |cols| {
+            let n = self.live.vehicle().motors.len();
+            Plot::new("thrust")
+                .height(height)
+                .include_y(0.0)
+                .legend(Legend::default())
+                .link_axis(link, [true, false])
+                .show(&mut cols[0], |p| {
+                    for i in 0..n {
+                        p.line(Line::new(
+                            format!("M{} thrust N", i + 1),
+                            PlotPoints::from(series(&|s| s.thrust_n[i])),
+                        ));
+                    }
+                });
+            Plot::new("j")
+                .height(height)
+                .include_y(-0.02)
+                .include_y(0.02)
+                .legend(Legend::default())
+                .link_axis(link, [true, false])
+                .show(&mut cols[1], |p| {
+                    for i in 0..n {
+                        p.line(Line::new(
+                            format!("M{} J", i + 1),
+                            PlotPoints::from(series(&|s| s.j[i])),
+                        ));
+                    }
+                });
+            Plot::new("vaxial")
+                .height(height)
+                .include_y(-0.1)
+                .include_y(0.1)
+                .legend(Legend::default())
+                .link_axis(link, [true, false])
+                .show(&mut cols[2], |p| {
+                    for i in 0..n {
+                        p.line(Line::new(
+                            format!("M{} V axial m/s", i + 1),
+                            PlotPoints::from(series(&|s| s.v_axial_m_s[i])),
+                        ));
+                    }
+                });
+        });
+    }
+
+    fn view_ui(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        let d = response.drag_delta();
+        if response.dragged_by(egui::PointerButton::Primary) && !ui.input(|i| i.modifiers.shift) {
+            self.camera.orbit(glam::Vec2::new(d.x, d.y));
+        } else if response.dragged() {
+            self.camera.pan(glam::Vec2::new(d.x, d.y), rect.height());
+        }
+        if response.hovered() {
+            let (zoom, scroll) = ui.input(|i| (i.zoom_delta(), i.smooth_scroll_delta.y));
+            self.camera.zoom(zoom * (scroll * 0.002).exp());
+            if let Some(touch) = ui.input(|i| i.multi_touch()) {
+                self.camera.orbit(
+                    glam::Vec2::new(touch.translation_delta.x, touch.translation_delta.y) * 0.0,
+                );
+            }
+        }
+        if response.double_clicked() {
+            self.camera = OrbitCamera {
+                follow: true,
+                ..OrbitCamera::default()
+            };
+        }
+        let state = *self.live.state();
+        if self.camera.follow {
+            self.camera.target = render_from_nav(state.position_nav_m).into();
+        }
+        let mesh = build_mesh(&self.live, &self.scene);
+        let size = glam::Vec2::new(rect.width(), rect.height());
+        let painter = ui.painter_at(rect);
+        painter.rect_filled(rect, 0.0, Color32::from_rgb(24, 26, 32));
+        if self.has_renderer {
+            let view_proj = self.camera.view_proj(size.x / size.y);
+            let labels: Vec<_> = mesh.labels.clone();
+            painter.add(eframe::egui_wgpu::Callback::new_paint_callback(
+                rect,
+                SceneCallback {
+                    mesh: Arc::new(mesh),
+                    view_proj,
+                },
+            ));
+            for (p, text) in labels {
+                if let Some(px) = self.camera.project(p, size) {
+                    painter.text(
+                        rect.min + egui::vec2(px.x, px.y),
+                        egui::Align2::CENTER_CENTER,
+                        text,
+                        egui::FontId::proportional(13.0),
+                        Color32::WHITE,
+                    );
+                }
+            }
+        } else {
+            painter.text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "no GPU renderer",
+                egui::FontId::proportional(16.0),
+                Color32::LIGHT_RED,
+            );
+        }
+        let e = state.euler_rad();
+        painter.text(
+            rect.left_top() + egui::vec2(8.0, 8.0),
+            egui::Align2::LEFT_TOP,
+            format!(
+                "roll {:+.3}  pitch {:+.3}  yaw {:+.3} rad   alt {:.2} m   drag: orbit · shift-drag: pan · wheel/pinch: zoom · double-click: reset view",
+                e.x, e.y, e.z, -state.position_nav_m.z
+            ),
+            egui::FontId::monospace(12.0),
+            Color32::from_gray(210),
+        );
+    }
+}
+
+/// The frame's scene geometry (vehicle, grid, trail), shared by the app and the tests.
+pub fn build_mesh(live: &LiveSim, opts: &SceneOptions) -> scene::Mesh {
+    let mut mesh = scene::Mesh::default();
+    let state = live.state();
+    scene::add_vehicle(
+        &mut mesh,
+        live.vehicle(),
+        state,
+        live.motor_outputs(),
+        opts,
+        false,
+    );
+    if opts.show_grid {
+        let around = render_from_nav(state.position_nav_m);
+        scene::add_grid(
+            &mut mesh,
+            glam::Vec3::new(around.x, 0.0, around.z),
+            3.0,
+            0.25,
+        );
+    }
+    if opts.show_trail {
+        scene::add_trail(
+            &mut mesh,
+            live.trail
+                .iter()
+                .copied()
+                .chain(std::iter::once(state.position_nav_m)),
+        );
+    }
+    mesh
+}
+
+impl eframe::App for TiltlabApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let now = ui.input(|i| i.time);
+        let wall_dt = self.last_time_s.map_or(0.0, |t| (now - t).max(0.0));
+        self.last_time_s = Some(now);
+        self.live.advance(wall_dt);
+        if let Some(cpu) = frame.info().cpu_usage {
+            self.frame_ms.push_back(cpu as f64 * 1e3);
+            while self.frame_ms.len() > 600 {
+                self.frame_ms.pop_front();
+            }
+        }
+        self.frames += 1;
+
+        egui::Panel::left("controls")
+            .default_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls_ui(ui));
+            });
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(320.0)
+            .min_size(240.0)
+            .show(ui, |ui| self.plots_ui(ui));
+        egui::CentralPanel::no_frame().show(ui, |ui| self.view_ui(ui));
+        if !self.live.paused {
+            ui.ctx().request_repaint();
+        }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        let session = Session {
+            config: self.live.config.clone(),
+            camera: self.camera,
+            scene: self.scene,
+        };
+        eframe::set_value(storage, STORAGE_KEY, &session);
+    }
+
+    fn auto_save_interval(&self) -> std::time::Duration {
+        // Short, so an edited configuration survives a crash of the page.
+        std::time::Duration::from_secs(2)
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(&mut *self)
+    }
+}

@@ -1,0 +1,124 @@
+//! The browser entry point: starts eframe's web runner on the page's canvas
+//! and exposes the embedding API (`window.tiltlab`, wired up in index.html).
+
+use wasm_bindgen::prelude::*;
+
+use crate::app::{AppOptions, TiltlabApp};
+
+/// The handle JavaScript holds.
+#[wasm_bindgen]
+pub struct WebHandle {
+    runner: eframe::WebRunner,
+}
+
+#[wasm_bindgen]
+impl WebHandle {
+    /// Installs the panic hook and logging; call once.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Self {
+        eframe::WebLogger::init(log::LevelFilter::Warn).ok();
+        Self {
+            runner: eframe::WebRunner::new(),
+        }
+    }
+
+    /// Starts the app on a canvas.
+    #[wasm_bindgen]
+    pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+        let options = eframe::WebOptions {
+            depth_buffer: 32,
+            ..Default::default()
+        };
+        self.runner
+            .start(
+                canvas,
+                options,
+                Box::new(|cc| Ok(Box::new(TiltlabApp::new(cc, AppOptions::default())))),
+            )
+            .await
+    }
+
+    /// `window.tiltlab.getState()` as a JSON string.
+    #[wasm_bindgen(js_name = getState)]
+    pub fn get_state(&self) -> Result<String, JsValue> {
+        let app = self
+            .runner
+            .app_mut::<TiltlabApp>()
+            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        Ok(app.state_json())
+    }
+
+    /// `window.tiltlab.setConfig(json)`: a partial configuration; throws with
+    /// a message naming the field when it is refused (nothing is changed then).
+    #[wasm_bindgen(js_name = setConfig)]
+    pub fn set_config(&self, json: &str) -> Result<(), JsValue> {
+        let mut app = self
+            .runner
+            .app_mut::<TiltlabApp>()
+            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        app.live
+            .apply_patch_json(json)
+            .map_err(|e| JsValue::from_str(&e))
+    }
+
+    /// `window.tiltlab.frameStats()` as a JSON string.
+    #[wasm_bindgen(js_name = frameStats)]
+    pub fn frame_stats(&self) -> Result<String, JsValue> {
+        let app = self
+            .runner
+            .app_mut::<TiltlabApp>()
+            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        let s = app.frame_stats();
+        Ok(serde_json::json!({ "frames": s.frames, "median_ms": s.median_ms, "p95_ms": s.p95_ms, "max_ms": s.max_ms, "frames_drawn": app.frames }).to_string())
+    }
+
+    /// Replays one of the paper's manoeuvres from trim: `yaw`, `pitch`, `roll` or `disturbance`.
+    #[wasm_bindgen(js_name = startManoeuvre)]
+    pub fn start_manoeuvre(&self, name: &str) -> Result<(), JsValue> {
+        let e = crate::physics::experiments::Experiment::from_key(name)
+            .filter(|e| *e != crate::physics::experiments::Experiment::Hover)
+            .ok_or_else(|| {
+                JsValue::from_str(&format!(
+                    "manoeuvre: unknown `{name}` (yaw, pitch, roll, disturbance)"
+                ))
+            })?;
+        let mut app = self
+            .runner
+            .app_mut::<TiltlabApp>()
+            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        app.live.start_manoeuvre(e);
+        Ok(())
+    }
+
+    /// The scenario TOML of the current configuration.
+    #[wasm_bindgen(js_name = scenarioToml)]
+    pub fn scenario_toml(&self) -> Result<String, JsValue> {
+        let app = self
+            .runner
+            .app_mut::<TiltlabApp>()
+            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        app.live.scenario_toml().map_err(|e| JsValue::from_str(&e))
+    }
+
+    #[wasm_bindgen(js_name = hasPanicked)]
+    pub fn has_panicked(&self) -> bool {
+        self.runner.has_panicked()
+    }
+
+    #[wasm_bindgen(js_name = panicMessage)]
+    pub fn panic_message(&self) -> Option<String> {
+        self.runner.panic_summary().map(|s| s.message())
+    }
+
+    /// Runs one physics benchmark in this build (steps per second, V-tail, table propeller).
+    #[wasm_bindgen(js_name = benchStepsPerSecond)]
+    pub fn bench_steps_per_second(steps: u32) -> f64 {
+        crate::physics::bench::steps_per_second(steps as u64, &|| js_sys::Date::now() / 1e3)
+    }
+}
+
+impl Default for WebHandle {
+    fn default() -> Self {
+        Self::new()
+    }
+}

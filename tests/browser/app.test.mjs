@@ -1,0 +1,155 @@
+// The web build in headless Chromium (Debian's chromium, driven by
+// playwright-core): the page starts, the canvas shows the quadcopter, its
+// thrust arrows and the plots, getState() reports time advancing,
+// setConfig() with a new tilt changes the thrust direction reported, bad
+// input is refused by name, and the browser computes what the native build
+// computes. Figures (frame times, first frame, sizes) are printed and written
+// to target/test-images/browser-figures.json.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { chromium } from 'playwright-core';
+
+const root = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../..');
+const dist = path.join(root, 'dist');
+const out = path.join(root, 'target/test-images');
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.json': 'application/json' };
+
+let server, browser, page, url;
+
+before(async () => {
+  assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is missing: run `cargo xtask web` first');
+  fs.mkdirSync(out, { recursive: true });
+  server = http.createServer((req, res) => {
+    const rel = decodeURIComponent(req.url.split('?')[0]).replace(/^\/+/, '') || 'index.html';
+    const file = path.join(dist, rel);
+    if (!file.startsWith(dist) || !fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
+    res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream' });
+    res.end(fs.readFileSync(file));
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  url = `http://127.0.0.1:${server.address().port}/`;
+  browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--no-first-run', '--disable-quic', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'],
+  });
+  page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  page.on('console', (m) => { if (m.type() === 'error') console.log('[page]', m.text()); });
+  page.on('pageerror', (e) => console.log('[page error]', e.message));
+  await page.goto(url);
+  await page.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+// Counts screenshot pixels by class, decoding the PNG in the page itself.
+async function pixelClasses(png) {
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    let yellow = 0, magenta = 0, orange = 0, teal = 0, nonBg = 0;
+    const colours = new Set();
+    for (let i = 0; i < d.length; i += 4) {
+      const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
+      if (r > 120 && g > 100 && b < 60 && Math.abs(r - g) < 70) yellow++;
+      if (r > 150 && b > 150 && g < 90) magenta++;
+      if (r > 150 && g > 60 && g < 150 && b < 60) orange++;
+      if (r < 60 && g > 100 && b > 100) teal++;
+      if (Math.abs(r - 24) + Math.abs(g - 26) + Math.abs(b - 32) > 40) nonBg++;
+      if (i % 64 === 0) colours.add((r >> 4) * 256 + (g >> 4) * 16 + (b >> 4));
+    }
+    return { yellow, magenta, orange, teal, nonBg, colours: colours.size, total: d.length / 4 };
+  }, png.toString('base64'));
+}
+
+test('the page title names Tiltlab', async () => {
+  assert.match(await page.title(), /Tiltlab/);
+});
+
+test('the canvas shows the quadcopter, thrust arrows and plots', async () => {
+  await page.waitForTimeout(1000);
+  const png = await page.screenshot({ path: path.join(out, 'browser.png') });
+  const px = await pixelClasses(png);
+  console.log('pixels', JSON.stringify(px));
+  assert.ok(px.nonBg > px.total * 0.2, `mostly blank: ${px.nonBg} of ${px.total}`);
+  assert.ok(px.yellow > 200, `thrust arrows: ${px.yellow} yellow pixels`);
+  assert.ok(px.magenta > 50, `resultant arrow: ${px.magenta} magenta pixels`);
+  assert.ok(px.orange > 200 && px.teal > 200, `rotor discs: ${px.orange} orange, ${px.teal} teal`);
+  assert.ok(px.colours > 40, `plots and panels: only ${px.colours} colours`);
+});
+
+test('getState reports time advancing and the documented fields', async () => {
+  const s0 = await page.evaluate(() => window.tiltlab.getState());
+  await page.waitForTimeout(700);
+  const s1 = await page.evaluate(() => window.tiltlab.getState());
+  for (const k of ['t', 'roll', 'pitch', 'yaw', 'p', 'q', 'r', 'rpm', 'tilt_deg', 'thrust_n', 'preset', 'backend']) {
+    assert.ok(k in s1, `missing ${k}`);
+  }
+  assert.equal(s1.rpm.length, 4);
+  assert.ok(s1.t > s0.t + 0.2, `t ${s0.t} -> ${s1.t}`);
+  assert.match(s1.backend, /gl|webgpu/i);
+});
+
+test('setConfig with a new tilt changes the thrust direction reported', async () => {
+  await page.evaluate(() => window.tiltlab.setConfig({ tilt_deg: [[0, 0], [25, 0], [0, 0], [-25, 0]] }));
+  const s = await page.evaluate(() => window.tiltlab.getState());
+  assert.deepEqual(s.tilt_deg[1], [25, 0]);
+  assert.ok(Math.abs(s.thrust_dir_body[1][1] - Math.sin(25 * Math.PI / 180)) < 1e-12, JSON.stringify(s.thrust_dir_body));
+  assert.equal(s.preset, 'custom');
+});
+
+test('bad setConfig input is refused by name and changes nothing', async () => {
+  const before = await page.evaluate(() => window.tiltlab.getState());
+  const err = await page.evaluate(() => {
+    try { window.tiltlab.setConfig({ tilt_deg: [[0, 0], [90, 0], [0, 0], [0, 0]] }); return null; } catch (e) { return String(e); }
+  });
+  assert.match(err, /tilt_deg\[0\]/);
+  const after = await page.evaluate(() => window.tiltlab.getState());
+  assert.deepEqual(after.tilt_deg, before.tilt_deg);
+});
+
+test('the browser computes the native numbers (reference V-tail yaw manoeuvre)', async () => {
+  // Native reference: the CLI's paper run, read from its CSV.
+  const csvDir = path.join(out, 'browser-ref');
+  const native = JSON.parse(execFileSync(path.join(root, 'target/debug/tiltlab'), ['paper', '--json', '--out', csvDir]).toString());
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', paused: false, time_scale: 4 }));
+  await page.evaluate(() => window.tiltlab.startManoeuvre('yaw'));
+  await page.waitForFunction(() => window.tiltlab.getState().last_peak !== null, null, { timeout: 30000 });
+  const s = await page.evaluate(() => window.tiltlab.getState());
+  const browserPeak = s.last_peak.peak_rate_rad_s;
+  const nativePeak = native.peak_rate_rad_s['vtail-yaw'];
+  // Same IEEE-754 double operations in the same order; the only libm calls
+  // (tan, sqrt, atan2 in the set-up and outputs) may differ in the last bit
+  // between the wasm and native maths libraries, and 1500 steps of RK4 on an
+  // uncontrolled trajectory can grow a 1e-16 difference to about 1e-12
+  // relative. We allow 1e-9 relative.
+  assert.ok(Math.abs(browserPeak - nativePeak) <= 1e-9 * nativePeak, `browser ${browserPeak} vs native ${nativePeak}`);
+});
+
+test('frame budget figures are recorded', async () => {
+  await page.evaluate(() => window.tiltlab.setConfig({ time_scale: 1 }));
+  await page.waitForTimeout(3000);
+  const stats = await page.evaluate(() => window.tiltlab.frameStats());
+  const first = await page.evaluate(() => window.tiltlab.firstFrameMs);
+  const wasmSteps = await page.evaluate(() => window.tiltlab.benchStepsPerSecond(1000000));
+  const size = JSON.parse(fs.readFileSync(path.join(dist, 'size.json')));
+  const figures = { frame_median_ms: stats.median_ms, frame_p95_ms: stats.p95_ms, frames: stats.frames, first_frame_ms: first, wasm_steps_per_s: wasmSteps, download_raw_bytes: size.raw_bytes, download_gzip_bytes: size.gzip_bytes };
+  console.log('figures', JSON.stringify(figures));
+  fs.writeFileSync(path.join(out, 'browser-figures.json'), JSON.stringify(figures, null, 2));
+  assert.ok(stats.frames > 30, `only ${stats.frames} frames`);
+  assert.ok(Number.isFinite(stats.median_ms) && Number.isFinite(stats.p95_ms));
+  assert.ok(wasmSteps > 1e5, `wasm steps/s ${wasmSteps}`);
+});

@@ -1,0 +1,98 @@
+//! A headless wgpu device on a software adapter (lavapipe or llvmpipe).
+#![allow(dead_code)]
+
+use eframe::egui_wgpu::wgpu;
+use tiltlab::app::render::render_offscreen;
+use tiltlab::app::scene::Mesh;
+
+pub fn device() -> (wgpu::Device, wgpu::Queue, String) {
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::VULKAN | wgpu::Backends::GL,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    });
+    let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::LowPower,
+        force_fallback_adapter: false,
+        compatible_surface: None,
+    }))
+    .expect("no wgpu adapter: install mesa-vulkan-drivers (lavapipe), see scripts/setup.sh");
+    let info = adapter.get_info();
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("tiltlab test"),
+        required_limits:
+            wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+        ..Default::default()
+    }))
+    .expect("request_device");
+    (device, queue, format!("{} ({:?})", info.name, info.backend))
+}
+
+/// Background of the test images (sRGB 24, 26, 32 as in the app).
+pub const BACKGROUND: wgpu::Color = wgpu::Color {
+    r: 0.009,
+    g: 0.010,
+    b: 0.014,
+    a: 1.0,
+};
+
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<u8>,
+}
+
+impl Image {
+    pub fn px(&self, x: i32, y: i32) -> [u8; 4] {
+        let (x, y) = (
+            x.clamp(0, self.width as i32 - 1) as u32,
+            y.clamp(0, self.height as i32 - 1) as u32,
+        );
+        let i = ((y * self.width + x) * 4) as usize;
+        [
+            self.rgba[i],
+            self.rgba[i + 1],
+            self.rgba[i + 2],
+            self.rgba[i + 3],
+        ]
+    }
+
+    /// Whether any pixel within `r` of (x, y) passes `f`.
+    pub fn any_near(&self, x: f32, y: f32, r: i32, f: impl Fn([u8; 4]) -> bool) -> bool {
+        (-r..=r)
+            .any(|dy| (-r..=r).any(|dx| f(self.px(x.round() as i32 + dx, y.round() as i32 + dy))))
+    }
+
+    pub fn save(&self, path: &std::path::Path) {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        image::save_buffer(
+            path,
+            &self.rgba,
+            self.width,
+            self.height,
+            image::ColorType::Rgba8,
+        )
+        .unwrap();
+    }
+}
+
+pub fn render(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    mesh: &Mesh,
+    view_proj: glam::Mat4,
+    width: u32,
+    height: u32,
+) -> Image {
+    let rgba = render_offscreen(device, queue, mesh, view_proj, width, height, BACKGROUND)
+        .expect("render");
+    Image {
+        width,
+        height,
+        rgba,
+    }
+}
+
+/// The thrust arrows' yellow (sRGB of linear (1, 0.85, 0)), lit or in shade.
+pub fn is_thrust_yellow(p: [u8; 4]) -> bool {
+    p[0] > 120 && p[1] > 100 && p[2] < 60 && (p[0] as i32 - p[1] as i32).abs() < 70
+}

@@ -1,0 +1,130 @@
+//! The app's live simulation: fixed steps paced to real time, time scale,
+//! pause and single step, visible lag, manoeuvre replays that match the
+//! CLI's experiments exactly, and the embedding API's checks.
+#![cfg(feature = "viewer")]
+
+use tiltlab::app::live::{LiveSim, MAX_CATCH_UP_S};
+use tiltlab::physics::experiments::{self, manoeuvre_peak_rate, Experiment};
+use tiltlab::physics::presets::Preset;
+use tiltlab::physics::Propeller;
+
+#[test]
+fn wall_time_is_paced_into_whole_fixed_steps() {
+    let mut live = LiveSim::new(Preset::Normal);
+    assert_eq!(live.advance(0.1), 100);
+    live.time_scale = 4.0;
+    assert_eq!(live.advance(0.05), 200);
+    live.time_scale = 0.1;
+    let mut steps = 0;
+    for _ in 0..100 {
+        steps += live.advance(0.016);
+    }
+    // 100 frames of 16 ms at 0.1x: 0.16 s of simulated time.
+    assert!((159..=160).contains(&steps), "{steps}");
+    assert!((live.t_s() - 0.46).abs() < 0.0015, "{}", live.t_s());
+    assert_eq!(live.behind_s, 0.0);
+}
+
+#[test]
+fn a_slow_frame_is_shown_as_lag_not_hidden() {
+    let mut live = LiveSim::new(Preset::Normal);
+    let steps = live.advance(2.0);
+    assert_eq!(steps, (MAX_CATCH_UP_S * 1000.0).round() as u64);
+    assert!((live.behind_s - (2.0 - MAX_CATCH_UP_S)).abs() < 1e-9);
+}
+
+#[test]
+fn pause_and_single_step() {
+    let mut live = LiveSim::new(Preset::Normal);
+    live.paused = true;
+    assert_eq!(live.advance(1.0), 0);
+    live.step_once();
+    assert_eq!(live.steps_total(), 1);
+    assert!((live.t_s() - 0.001).abs() < 1e-12);
+    live.reset();
+    assert_eq!(live.t_s(), 0.0);
+}
+
+#[test]
+fn replayed_manoeuvres_match_the_paper_runs_exactly() {
+    let prop = Propeller::apc_9x45mr();
+    for (preset, e) in [
+        (Preset::VTail, Experiment::Yaw),
+        (Preset::Normal, Experiment::Pitch),
+        (Preset::Dihedral, Experiment::Disturbance),
+    ] {
+        let mut live = LiveSim::new(preset);
+        live.start_manoeuvre(e);
+        while live.last_peak.is_none() {
+            live.advance(0.1);
+        }
+        let (records, _) = experiments::run(preset, e, &prop).unwrap();
+        let cli = manoeuvre_peak_rate(e, &records);
+        let app = live.last_peak.unwrap().peak_rate_rad_s;
+        assert_eq!(app, cli, "{preset:?} {e:?}");
+    }
+}
+
+#[test]
+fn set_config_changes_tilts_and_refuses_bad_input_without_losing_the_config() {
+    let mut live = LiveSim::new(Preset::VTail);
+    live.apply_patch_json(r#"{"tilt_deg": [[0,0],[20,0],[0,0],[-20,0]]}"#)
+        .unwrap();
+    let s = live.state_json("test");
+    let d = s["thrust_dir_body"][1].as_array().unwrap();
+    assert!((d[1].as_f64().unwrap() - 20f64.to_radians().sin()).abs() < 1e-12);
+    assert_eq!(s["preset"], "custom");
+    let before = live.config.clone();
+    for (json, field) in [
+        (
+            r#"{"tilt_deg": [[0,0],[90,0],[0,0],[0,0]]}"#,
+            "motors[1].tilt_deg[0]",
+        ),
+        (r#"{"tilt_deg": [[0,0]]}"#, "tilt_deg"),
+        (r#"{"rpm": [1, 2, 3, -4]}"#, "rpm[3]"),
+        (r#"{"mass_kg": 0}"#, "vehicle.mass_kg"),
+        (r#"{"mass_kg": "heavy"}"#, "mass_kg"),
+        (r#"{"preset": "hexa"}"#, "preset"),
+        (r#"{"colour": 1}"#, "colour"),
+        (r#"{"time_scale": 40}"#, "time_scale"),
+        ("not json", "config"),
+    ] {
+        let err = live.apply_patch_json(json).unwrap_err();
+        assert!(err.contains(field), "{json}: `{err}` does not name {field}");
+        assert_eq!(live.config, before, "{json} changed the configuration");
+    }
+}
+
+#[test]
+fn get_state_reports_the_documented_fields() {
+    let mut live = LiveSim::new(Preset::Dihedral);
+    live.advance(0.05);
+    let s = live.state_json("vulkan");
+    for key in [
+        "t", "roll", "pitch", "yaw", "p", "q", "r", "rpm", "tilt_deg", "thrust_n", "preset",
+        "backend",
+    ] {
+        assert!(!s[key].is_null(), "missing {key}");
+    }
+    assert_eq!(s["rpm"].as_array().unwrap().len(), 4);
+    assert!((s["t"].as_f64().unwrap() - 0.05).abs() < 1e-9);
+    // Trimmed hover: the thrusts hold the weight up.
+    let thrust: f64 = s["thrust_n"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .sum();
+    assert!(thrust * 14f64.to_radians().cos() > 1.2 * 9.81 * 0.99);
+}
+
+#[test]
+fn the_downloadable_scenario_reads_back() {
+    let live = LiveSim::new(Preset::VTail);
+    let text = live.scenario_toml().unwrap();
+    let sc = tiltlab::physics::scenario::ScenarioFile::from_toml(&text)
+        .unwrap()
+        .to_scenario(None)
+        .unwrap();
+    assert_eq!(&sc.vehicle, live.vehicle());
+}

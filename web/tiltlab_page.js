@@ -1,0 +1,54 @@
+// Starts the Tiltlab wasm app and exposes the embedding API as window.tiltlab.
+import init, { WebHandle } from './tiltlab.js';
+
+const status = document.getElementById('tiltlab_status');
+const canvas = document.getElementById('tiltlab_canvas');
+
+function showError(title, detail) {
+  status.className = 'error';
+  status.textContent = `${title}\n\n${detail}\n\nReload the page to start again; your last configuration is kept.`;
+  status.style.display = 'block';
+}
+
+async function main() {
+  const t0 = performance.now();
+  await init();
+  const handle = new WebHandle();
+  const call = (f) => {
+    if (handle.hasPanicked()) throw new Error(`Tiltlab crashed: ${handle.panicMessage()}`);
+    return f();
+  };
+  window.tiltlab = {
+    getState: () => call(() => JSON.parse(handle.getState())),
+    setConfig: (config) => call(() => handle.setConfig(typeof config === 'string' ? config : JSON.stringify(config))),
+    frameStats: () => call(() => JSON.parse(handle.frameStats())),
+    scenarioToml: () => call(() => handle.scenarioToml()),
+    startManoeuvre: (name) => call(() => handle.startManoeuvre(name)),
+    benchStepsPerSecond: (steps) => WebHandle.benchStepsPerSecond(steps || 2000000),
+    startedMs: null,
+    firstFrameMs: null,
+  };
+  await handle.start(canvas);
+  window.tiltlab.startedMs = performance.now() - t0;
+  status.style.display = 'none';
+  // First frame: poll until the app reports a drawn frame.
+  const poll = () => {
+    try {
+      if (JSON.parse(handle.frameStats()).frames_drawn > 0) {
+        window.tiltlab.firstFrameMs = performance.now();
+        return;
+      }
+    } catch (e) { /* not started yet */ }
+    requestAnimationFrame(poll);
+  };
+  requestAnimationFrame(poll);
+  // A panic shows a readable message instead of a frozen canvas.
+  const watch = setInterval(() => {
+    if (handle.hasPanicked()) {
+      clearInterval(watch);
+      showError('Tiltlab stopped with an error.', handle.panicMessage() || 'unknown error');
+    }
+  }, 250);
+}
+
+main().catch((e) => showError('Tiltlab could not start.', String(e && e.message ? e.message : e)));
