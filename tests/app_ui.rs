@@ -32,7 +32,8 @@ fn moving_a_tilt_slider_changes_the_physics() {
     h.step();
     assert_eq!(h.state().live.config.preset, "vtail");
     let before = h.state().live.vehicle().motors[0].thrust_dir_body();
-    h.get_by_label("M1 βx°").set_value_accesskit(20.0);
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "M1 βx°")
+        .set_value_accesskit(20.0);
     h.step();
     h.step();
     let app = h.state();

@@ -78,17 +78,22 @@ fn presets_render_with_thrust_arrows_where_they_project() {
                 "{preset:?}: no thrust yellow near M{} shaft at {px:?}",
                 i + 1
             );
+            // An upright arrow of the same length from the same point, for
+            // reference: perspective tilts even vertical lines on screen.
+            let upright = *from + Vec3::Y * (*to - *from).length();
             screen.push((
                 cam.project(*from, size).unwrap(),
                 cam.project(*to, size).unwrap(),
+                cam.project(upright, size).unwrap(),
             ));
         }
-        let lean = |i: usize| screen[i].1.x - screen[i].0.x;
+        // Screen-x lean of each arrow's tip against the upright arrow's tip, px.
+        let lean = |i: usize| screen[i].1.x - screen[i].2.x;
         match preset {
             Preset::Normal => {
                 for i in 0..4 {
                     assert!(
-                        lean(i).abs() < 2.0,
+                        lean(i).abs() < 0.5,
                         "normal M{} leans {} px",
                         i + 1,
                         lean(i)
@@ -103,7 +108,7 @@ fn presets_render_with_thrust_arrows_where_they_project() {
                     lean(1),
                     lean(3)
                 );
-                assert!(lean(0).abs() < 2.0 && lean(2).abs() < 2.0);
+                assert!(lean(0).abs() < 0.5 && lean(2).abs() < 0.5);
                 // The rear tips are closer together than the rear hubs.
                 let tips = (screen[1].1.x - screen[3].1.x).abs();
                 let hubs = (screen[1].0.x - screen[3].0.x).abs();

@@ -144,8 +144,7 @@ impl LiveSim {
         self.accumulator_s = 0.0;
         self.manoeuvre = None;
         self.notice = None;
-        self.fill_inputs();
-        self.sim.evaluate(&self.inputs);
+        self.refresh_outputs();
         self.record();
     }
 
@@ -155,6 +154,7 @@ impl LiveSim {
             Ok(t) => {
                 self.config.set_rpm_commands(&t.rpm);
                 self.notice = None;
+                self.refresh_outputs();
             }
             Err(e) => self.notice = Some(e.to_string()),
         }
@@ -166,7 +166,14 @@ impl LiveSim {
         let vehicle = config.to_vehicle().map_err(|e| e.to_string())?;
         self.sim.set_vehicle(vehicle).map_err(|e| e.to_string())?;
         self.config = config;
+        self.refresh_outputs();
         Ok(())
+    }
+
+    /// Re-evaluates the motors at the current state and commands (for display).
+    fn refresh_outputs(&mut self) {
+        self.fill_inputs();
+        self.sim.evaluate(&self.inputs);
     }
 
     /// Applies a JSON patch (the embedding API), atomically.
@@ -264,8 +271,7 @@ impl LiveSim {
             }
         }
         if k % SAMPLE_EVERY_STEPS == 0 {
-            self.fill_inputs();
-            self.sim.evaluate(&self.inputs);
+            self.refresh_outputs();
             self.record();
         }
         if k % TRAIL_EVERY_STEPS == 0 {
@@ -304,14 +310,16 @@ impl LiveSim {
             self.behind_s += self.accumulator_s - MAX_CATCH_UP_S;
             self.accumulator_s = MAX_CATCH_UP_S;
         }
+        // Whole steps in the accumulated time; the 1e-6 step tolerance keeps
+        // decimal frame times (0.1 s = 100 steps) from losing a step to rounding.
+        let due = (self.accumulator_s / DT_S + 1e-6).floor() as u64;
+        self.accumulator_s = (self.accumulator_s - due as f64 * DT_S).max(0.0);
         let mut steps = 0;
-        while self.accumulator_s >= DT_S && !self.paused {
+        while steps < due && !self.paused {
             self.step_once();
-            self.accumulator_s -= DT_S;
             steps += 1;
         }
-        self.fill_inputs();
-        self.sim.evaluate(&self.inputs);
+        self.refresh_outputs();
         steps
     }
 

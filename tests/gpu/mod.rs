@@ -13,7 +13,7 @@ pub fn device() -> (wgpu::Device, wgpu::Queue, String) {
     let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
         power_preference: wgpu::PowerPreference::LowPower,
         force_fallback_adapter: false,
-        compatible_surface: None,
+        ..Default::default()
     }))
     .expect("no wgpu adapter: install mesa-vulkan-drivers (lavapipe), see scripts/setup.sh");
     let info = adapter.get_info();
