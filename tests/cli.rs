@@ -175,3 +175,43 @@ fn paper_json_reports_the_ratios() {
     }
     assert!(dir.join("vtail-yaw.csv").exists());
 }
+
+#[test]
+fn sweep_json_has_the_documented_keys() {
+    let out = bin()
+        .args([
+            "sweep",
+            "--preset",
+            "vtail",
+            "--tilt-deg",
+            "0:45:15",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    for r in rows {
+        for k in [
+            "tilt_deg",
+            "yaw_authority_n_m",
+            "pitch_authority_n_m",
+            "roll_authority_n_m",
+            "hover_power_w",
+        ] {
+            assert!(r[k].as_f64().is_some(), "{k} in {r}");
+        }
+    }
+    let out = bin()
+        .args(["sweep", "--preset", "vtail", "--tilt-deg", "45:0:1"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--tilt-deg"));
+}

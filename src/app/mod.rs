@@ -102,6 +102,7 @@ impl TiltlabApp {
             }
         }
         cc.egui_ctx.set_theme(egui::Theme::Dark);
+        cc.egui_ctx.set_fonts(fonts());
         let mut style = (*cc.egui_ctx.global_style()).clone();
         style.animation_time = 0.0;
         cc.egui_ctx.set_global_style(style);
@@ -499,6 +500,31 @@ impl TiltlabApp {
             Color32::from_gray(210),
         );
     }
+}
+
+/// One text font (Ubuntu Light, as egui ships it) plus egui's small icon font.
+/// egui's full default set adds emoji and monospace fonts worth about 1 MB to
+/// the web download; the app needs neither.
+fn fonts() -> egui::FontDefinitions {
+    let mut fonts = egui::FontDefinitions::empty();
+    fonts.font_data.insert(
+        "ubuntu-light".into(),
+        Arc::new(egui::FontData::from_static(include_bytes!(
+            "../../assets/fonts/Ubuntu-Light.ttf"
+        ))),
+    );
+    fonts.font_data.insert(
+        "egui-icons".into(),
+        Arc::new(egui::FontData::from_static(include_bytes!(
+            "../../assets/fonts/egui-icons.ttf"
+        ))),
+    );
+    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+        fonts
+            .families
+            .insert(family, vec!["ubuntu-light".into(), "egui-icons".into()]);
+    }
+    fonts
 }
 
 /// The frame's scene geometry (vehicle, grid, trail), shared by the app and the tests.

@@ -35,18 +35,18 @@ pub fn run(json: bool, threads: Option<usize>) -> Result<(), String> {
             "sweep_threads": threads_n,
             "sweep_checksum_peak_yaw_rate_rad_s": peaks.iter().sum::<f64>(),
         });
-        println!("{v}");
+        outln!("{v}");
     } else {
-        println!("RK4, V-tail, APC 9x4.5MR table, dt 1 ms, one thread:");
-        println!(
+        outln!("RK4, V-tail, APC 9x4.5MR table, dt 1 ms, one thread:");
+        outln!(
             "  {:.2} million steps/s ({:.1} ns per step)",
             steps_per_s / 1e6,
             1e9 / steps_per_s
         );
-        println!(
+        outln!(
             "tilt sweep: {SWEEP_RUNS} runs (rear tilt 0..45 deg, trim + 0.5 s yaw pulse) on {threads_n} threads:"
         );
-        println!(
+        outln!(
             "  {sweep_s:.3} s ({:.1} us per run)",
             sweep_s / SWEEP_RUNS as f64 * 1e6
         );

@@ -1,5 +1,18 @@
 //! Subcommands. Each returns `Err(one line)` on failure; `main` prints it.
 
+/// `println!` that ends quietly when stdout is closed (`| head`) instead of panicking.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($t)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            return Err(format!("stdout: {e}"));
+        }
+    }};
+}
+
 mod bench;
 mod csv_out;
 mod paper;
@@ -61,11 +74,38 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Control authority and hover power against tilt angle (one trim per angle).
+    Sweep {
+        /// vtail (rear axes toward each other) or dihedral (every axis toward the centre).
+        #[arg(long)]
+        preset: String,
+        /// START:STOP:STEP in degrees, inclusive (e.g. 0:45:1).
+        #[arg(long = "tilt-deg", default_value = "0:45:1")]
+        tilt_deg: String,
+        /// Highest motor speed the authority may use, rpm.
+        #[arg(long, default_value_t = 10000.0)]
+        max_rpm: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// PX4 control-allocation geometry (CA_ROTOR* parameters).
+    Px4 {
+        #[command(subcommand)]
+        command: Px4Command,
+    },
     /// Propeller data tools.
     Propeller {
         #[command(subcommand)]
         command: PropellerCommand,
     },
+}
+
+#[derive(Subcommand, Debug)]
+enum Px4Command {
+    /// Print a scenario's geometry as a QGroundControl parameter file.
+    Export { scenario: PathBuf },
+    /// Read PX4 parameters and print a scenario TOML (Table 1 mass and inertia, APC table, trim).
+    Import { params: PathBuf },
 }
 
 #[derive(Subcommand, Debug)]
@@ -114,12 +154,44 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 )
             })?;
             let sc = experiments::scenario(p, e, &Propeller::apc_9x45mr());
-            print!("{}", scenario_header(&sc));
-            print!("{}", sc.to_file().to_toml());
+            outln!(
+                "{}{}",
+                scenario_header(&sc),
+                sc.to_file().to_toml().trim_end()
+            );
             Ok(())
         }
         Command::Paper { out, json } => paper::run(&out, json),
         Command::Bench { json, threads } => bench::run(json, threads),
+        Command::Sweep {
+            preset,
+            tilt_deg,
+            max_rpm,
+            json,
+        } => sweep(&preset, &tilt_deg, max_rpm, json),
+        Command::Px4 {
+            command: Px4Command::Export { scenario },
+        } => {
+            let sc = Scenario::load(&scenario)?;
+            let rpm = sc.base_rpm().unwrap_or_default();
+            let rotors = tiltlab::physics::px4::rotors(&sc.vehicle, &rpm);
+            let text = tiltlab::physics::px4::export_params(
+                &rotors,
+                &format!("from {} (KM at the run's base speeds)", scenario.display()),
+            );
+            outln!("{}", text.trim_end());
+            Ok(())
+        }
+        Command::Px4 {
+            command: Px4Command::Import { params },
+        } => {
+            let text = std::fs::read_to_string(&params)
+                .map_err(|e| format!("{}: {e}", params.display()))?;
+            let sc = px4_import(&text).map_err(|e| format!("{}: {e}", params.display()))?;
+            outln!("# Imported by tiltlab px4 import from {}: geometry and spins from PX4,\n# mass and inertia from the paper's Table 1, APC 9x4.5MR table, trim.", params.display());
+            outln!("{}", sc.to_file().to_toml().trim_end());
+            Ok(())
+        }
         Command::Propeller {
             command:
                 PropellerCommand::Convert {
@@ -155,4 +227,116 @@ fn scenario_header(sc: &Scenario) -> String {
          # base speeds from the computed trim, the paper's deltas on top.\n",
         sc.name
     )
+}
+
+/// Parses `START:STOP:STEP` (degrees, inclusive).
+fn parse_range(text: &str) -> Result<Vec<f64>, String> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let bad = || format!("--tilt-deg: expected START:STOP:STEP in degrees, got `{text}`");
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let v: Vec<f64> = parts
+        .iter()
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
+    let (a, b, step) = (v[0], v[1], v[2]);
+    if !(a.is_finite() && b.is_finite() && step.is_finite() && step > 0.0 && b >= a) {
+        return Err(format!(
+            "--tilt-deg: need START <= STOP and STEP > 0, got `{text}`"
+        ));
+    }
+    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
+    if n > 100_000 {
+        return Err(format!("--tilt-deg: {n} angles; at most 100000"));
+    }
+    Ok((0..n).map(|k| a + k as f64 * step).collect())
+}
+
+fn sweep(preset: &str, tilt: &str, max_rpm: f64, json: bool) -> Result<(), String> {
+    let p = match Preset::from_key(preset) {
+        Some(p @ (Preset::VTail | Preset::Dihedral)) => p,
+        _ => {
+            return Err(format!(
+                "--preset: expected vtail or dihedral, got `{preset}`"
+            ))
+        }
+    };
+    if !(max_rpm.is_finite() && max_rpm > 0.0) {
+        return Err(format!(
+            "--max-rpm: must be a positive number, got {max_rpm}"
+        ));
+    }
+    let tilts = parse_range(tilt)?;
+    let points = tiltlab::physics::effectiveness::tilt_sweep(p, &tilts, max_rpm, 0);
+    let mut rows = Vec::new();
+    for (t, r) in tilts.iter().zip(points) {
+        match r {
+            Ok(pt) => rows.push(serde_json::to_value(&pt).map_err(|e| e.to_string())?),
+            Err(e) => rows.push(serde_json::json!({ "tilt_deg": t, "error": e.to_string() })),
+        }
+    }
+    if json {
+        outln!("{}", serde_json::Value::Array(rows));
+    } else {
+        outln!(
+            "{} tilt sweep (APC 9x4.5MR, motors 0..{max_rpm} rpm):",
+            p.label()
+        );
+        outln!(
+            "{:>9} {:>12} {:>12} {:>12} {:>10}  note",
+            "tilt deg",
+            "roll N m",
+            "pitch N m",
+            "yaw N m",
+            "hover W"
+        );
+        for r in &rows {
+            if let Some(e) = r.get("error") {
+                outln!("{:>9.3} {e}", r["tilt_deg"].as_f64().unwrap_or(f64::NAN));
+                continue;
+            }
+            let f = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+            let note = r["uncontrollable"]
+                .as_array()
+                .filter(|a| !a.is_empty())
+                .map(|a| format!("uncontrollable: {a:?}"))
+                .unwrap_or_default();
+            outln!(
+                "{:>9.3} {:>12.5} {:>12.5} {:>12.5} {:>10.2}  {note}",
+                f("tilt_deg"),
+                f("roll_authority_n_m"),
+                f("pitch_authority_n_m"),
+                f("yaw_authority_n_m"),
+                f("hover_power_w")
+            );
+        }
+    }
+    Ok(())
+}
+
+/// A scenario from PX4 parameters.
+pub fn px4_import(text: &str) -> Result<Scenario, String> {
+    use tiltlab::physics::px4;
+    let params = px4::parse_params(text).map_err(|e| e.to_string())?;
+    let rotors = px4::rotors_from_params(&params).map_err(|e| e.to_string())?;
+    let prop = Propeller::apc_9x45mr();
+    let mut sc = experiments::scenario(Preset::Normal, Experiment::Hover, &prop);
+    sc.name = "px4-import".into();
+    sc.vehicle.motors = rotors
+        .iter()
+        .map(|r| {
+            let (bx, by, spin) = px4::tilt_and_spin(r);
+            tiltlab::physics::Motor {
+                position_body_m: r.position_m,
+                tilt_x_rad: bx,
+                tilt_y_rad: by,
+                spin,
+                propeller: prop.clone(),
+            }
+        })
+        .collect();
+    sc.vehicle.validate().map_err(|e| e.to_string())?;
+    Ok(sc)
 }

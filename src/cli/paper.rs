@@ -98,31 +98,31 @@ pub fn run(out: &Path, json_out: bool) -> Result<(), String> {
             })
             .collect();
         obj.insert("stopped".into(), json!(stopped));
-        println!("{}", serde_json::Value::Object(obj));
+        outln!("{}", serde_json::Value::Object(obj));
     } else {
-        println!(
+        outln!(
             "Paper experiments, Table 1 vehicle, APC 9x4.5MR table, from trim (outputs in {}):",
             out.display()
         );
         for (p, rpm) in &trims {
             let list: Vec<String> = rpm.iter().map(|x| format!("{x:.1}")).collect();
-            println!("  trim {p:<9} rpm M1..M4 = {}", list.join(", "));
+            outln!("  trim {p:<9} rpm M1..M4 = {}", list.join(", "));
         }
-        println!(
+        outln!(
             "  peak |rate| about the manoeuvre axis within {PEAK_WINDOW_S} s of the input, rad/s:"
         );
         for (k, v) in &peaks {
-            println!("    {k:<22} {v:.5}");
+            outln!("    {k:<22} {v:.5}");
         }
-        println!("  ratios:");
+        outln!("  ratios:");
         for (k, v) in ratios {
-            println!("    {k:<34} {v:.3}");
+            outln!("    {k:<34} {v:.3}");
         }
         for f in &figures {
-            println!("  figure {f}");
+            outln!("  figure {f}");
         }
         for r in runs.iter().filter(|r| r.stopped.is_some()) {
-            println!(
+            outln!(
                 "  stopped early: {}-{}: {}",
                 r.preset.key(),
                 r.experiment.key(),

@@ -200,6 +200,18 @@ impl Model {
 
     /// Fills `held` for motor speeds `rpm` (negative speeds are taken as 0).
     pub fn hold(&self, rpm: &[f64], force_dist: DVec3, torque_dist: DVec3, held: &mut Held) {
+        held.force_dist_body_n = force_dist;
+        held.torque_dist_body_n_m = torque_dist;
+        // The speeds usually stay the same from one step to the next: keep what was found.
+        let same = held.motors.len() == self.motors.len()
+            && held
+                .motors
+                .iter()
+                .zip(rpm)
+                .all(|(h, &r)| h.rpm == if r > 0.0 { r } else { 0.0 });
+        if same {
+            return;
+        }
         held.motors.clear();
         let mut h = DVec3::ZERO;
         for (m, &r) in self.motors.iter().zip(rpm) {
@@ -222,8 +234,6 @@ impl Model {
             h += (m.h_factor * n) * m.dir_body;
         }
         held.rotor_momentum_body = h;
-        held.force_dist_body_n = force_dist;
-        held.torque_dist_body_n_m = torque_dist;
     }
 
     /// Body-frame wrench of all motors (thrust, drag torque, gyroscopic) at a
@@ -236,9 +246,22 @@ impl Model {
         rate_body_rad_s: DVec3,
         outputs: &mut [MotorOutput],
     ) -> Wrench {
+        self.motor_wrench_impl::<true>(held, air_body_m_s, rate_body_rad_s, outputs)
+    }
+
+    /// [`Self::motor_wrench`]; with `RECORD = false` the per-motor outputs are
+    /// not written (the inner RK4 stages need only the wrench).
+    #[inline(always)]
+    fn motor_wrench_impl<const RECORD: bool>(
+        &self,
+        held: &Held,
+        air_body_m_s: DVec3,
+        rate_body_rad_s: DVec3,
+        outputs: &mut [MotorOutput],
+    ) -> Wrench {
         let mut force = DVec3::ZERO;
         let mut moment = DVec3::ZERO;
-        for ((m, h), out) in self.motors.iter().zip(&held.motors).zip(outputs.iter_mut()) {
+        for (i, (m, h)) in self.motors.iter().zip(&held.motors).enumerate() {
             // V = (v_b + w x r - wind_b) . d, with (w x r) . d = w . (r x d)  (eq. 12, corrected).
             let v_axial = air_body_m_s.dot(m.dir_body) + rate_body_rad_s.dot(m.r_cross_d);
             let j = v_axial * h.inv_n_d; // eq. 7
@@ -255,16 +278,18 @@ impl Model {
             force += thrust * m.dir_body;
             // r x (F d) - s Q d; the gyroscopic term is added once for all rotors below.
             moment += thrust * m.r_cross_d - (m.spin_sign * torque) * m.dir_body;
-            *out = MotorOutput {
-                rpm: h.rpm,
-                j,
-                ct: c.ct,
-                cp: c.cp,
-                thrust_n: thrust,
-                torque_n_m: torque,
-                v_axial_m_s: v_axial,
-                below_data: c.below_data && h.rpm > 0.0,
-            };
+            if let (true, Some(out)) = (RECORD, outputs.get_mut(i)) {
+                *out = MotorOutput {
+                    rpm: h.rpm,
+                    j,
+                    ct: c.ct,
+                    cp: c.cp,
+                    thrust_n: thrust,
+                    torque_n_m: torque,
+                    v_axial_m_s: v_axial,
+                    below_data: c.below_data && h.rpm > 0.0,
+                };
+            }
         }
         // Gyroscopic moment -w x h, h the sum of the rotors' momenta (eqs. 24-26, corrected).
         moment -= rate_body_rad_s.cross(held.rotor_momentum_body);
@@ -277,11 +302,27 @@ impl Model {
     /// The state derivative (eqs. 5, 6, 20-22, 27), writing each motor's output.
     #[inline]
     pub fn derivative(&self, s: &State, held: &Held, outputs: &mut [MotorOutput]) -> Deriv {
+        self.derivative_impl::<true>(s, held, outputs)
+    }
+
+    /// The state derivative without the per-motor outputs (inner RK4 stages).
+    #[inline]
+    pub fn derivative_quiet(&self, s: &State, held: &Held) -> Deriv {
+        self.derivative_impl::<false>(s, held, &mut [])
+    }
+
+    #[inline(always)]
+    fn derivative_impl<const RECORD: bool>(
+        &self,
+        s: &State,
+        held: &Held,
+        outputs: &mut [MotorOutput],
+    ) -> Deriv {
         let q = s.nav_from_body;
         let body_from_nav = DMat3::from_quat(q).transpose();
         let air_body = body_from_nav * (s.velocity_nav_m_s - self.wind_nav_m_s);
         let w = s.rate_body_rad_s;
-        let motors = self.motor_wrench(held, air_body, w, outputs);
+        let motors = self.motor_wrench_impl::<RECORD>(held, air_body, w, outputs);
         let mut force_body = motors.force_body_n + held.force_dist_body_n;
         if self.drag_linear != 0.0 || self.drag_quadratic != 0.0 {
             force_body -= (self.drag_linear + self.drag_quadratic * air_body.length()) * air_body;

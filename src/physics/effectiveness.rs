@@ -28,3 +28,172 @@ pub fn matrix(vehicle: &Vehicle, rpm: &[f64]) -> DMatrix<f64> {
     }
     a
 }
+
+/// Control authority of a geometry at its trim.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Authority {
+    /// The largest roll, pitch and yaw moment (N m) the motors can add in
+    /// both directions while holding the vertical force and the other two
+    /// moments, each motor between 0 and `max_rpm` (see [`authority`]).
+    pub roll_n_m: f64,
+    pub pitch_n_m: f64,
+    pub yaw_n_m: f64,
+    /// Rank of the 4 x N block [Fz; L; M; N] of the effectiveness matrix.
+    pub rank: usize,
+    /// Axes the motors cannot move independently (empty when rank is 4).
+    pub uncontrollable: Vec<&'static str>,
+}
+
+/// Rows Fz, L, M, N of the effectiveness matrix.
+const CONTROL_ROWS: [usize; 4] = [2, 3, 4, 5];
+
+/// Authority about roll, pitch and yaw at speeds `trim_rpm`, with every motor
+/// limited to thrusts between 0 and its thrust at `max_rpm` (static CT).
+///
+/// For each axis the thrust change is the minimum-norm one (pseudo-inverse of
+/// the [Fz; L; M; N] block) that makes a unit moment about that axis and none
+/// about the others or in Fz; it is scaled up until a motor reaches a limit,
+/// in the positive and in the negative direction, and the smaller of the two
+/// is the authority. This is the allocation a pseudo-inverse controller uses.
+pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f64) -> Authority {
+    let a = matrix(vehicle, trim_rpm);
+    let n = vehicle.motors.len();
+    let c = DMatrix::from_fn(4, n, |r, k| a[(CONTROL_ROWS[r], k)]);
+    let svd = c.clone().svd(true, true);
+    let tol = 1e-9 * svd.singular_values.max().max(1e-300);
+    let rank = svd.rank(tol);
+    let thrust = |m: &crate::physics::vehicle::Motor, rpm: f64| {
+        let ct = m.propeller.static_coefficients(rpm).ct;
+        let n_rev = rpm / 60.0;
+        ct * rho_kg_m3 * n_rev * n_rev * m.propeller.diameter_m.powi(4)
+    };
+    let f_trim: Vec<f64> = vehicle
+        .motors
+        .iter()
+        .zip(trim_rpm)
+        .map(|(m, r)| thrust(m, *r))
+        .collect();
+    let f_max: Vec<f64> = vehicle.motors.iter().map(|m| thrust(m, max_rpm)).collect();
+    let pinv = svd
+        .pseudo_inverse(tol)
+        .unwrap_or_else(|_| DMatrix::zeros(n, 4));
+    let mut out = [0.0; 3];
+    let mut uncontrollable = Vec::new();
+    for (axis, name) in ["roll", "pitch", "yaw"].iter().enumerate() {
+        let mut e = nalgebra::DVector::zeros(4);
+        e[axis + 1] = 1.0;
+        let df = &pinv * &e;
+        // Does the allocation really produce the unit moment (else the axis is not independent)?
+        let achieved = &c * &df;
+        if (achieved - &e).amax() > 1e-6 {
+            uncontrollable.push(*name);
+            continue;
+        }
+        // Largest t >= 0 with 0 <= f_trim + t df <= f_max, and likewise for -df.
+        let reach = |sign: f64| {
+            (0..n).fold(f64::INFINITY, |t, i| {
+                let d = sign * df[i];
+                if d > 1e-15 {
+                    t.min((f_max[i] - f_trim[i]) / d)
+                } else if d < -1e-15 {
+                    t.min(f_trim[i] / -d)
+                } else {
+                    t
+                }
+            })
+        };
+        out[axis] = reach(1.0).min(reach(-1.0)).max(0.0);
+    }
+    Authority {
+        roll_n_m: out[0],
+        pitch_n_m: out[1],
+        yaw_n_m: out[2],
+        rank,
+        uncontrollable,
+    }
+}
+
+/// Shaft power of all motors at speeds `rpm` at rest (J = 0), W: `CP rho n^3 D^5` each.
+pub fn static_power_w(vehicle: &Vehicle, rho_kg_m3: f64, rpm: &[f64]) -> f64 {
+    vehicle
+        .motors
+        .iter()
+        .zip(rpm)
+        .map(|(m, r)| {
+            let n = r / 60.0;
+            m.propeller.static_coefficients(*r).cp
+                * rho_kg_m3
+                * n
+                * n
+                * n
+                * m.propeller.diameter_m.powi(5)
+        })
+        .sum()
+}
+
+/// One point of a tilt sweep.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct SweepPoint {
+    pub tilt_deg: f64,
+    pub yaw_authority_n_m: f64,
+    pub pitch_authority_n_m: f64,
+    pub roll_authority_n_m: f64,
+    pub hover_power_w: f64,
+    pub trim_rpm: Vec<f64>,
+    pub rank: usize,
+    pub uncontrollable: Vec<&'static str>,
+}
+
+/// The preset's geometry with its characteristic tilt set to `tilt_deg`
+/// (V-tail: rear axes toward each other about X_b; dihedral: every axis toward
+/// the centre about both axes; normal: as dihedral).
+pub fn tilted(
+    preset: crate::physics::presets::Preset,
+    tilt_deg: f64,
+    prop: &crate::physics::Propeller,
+) -> Vehicle {
+    use crate::physics::presets::Preset;
+    let mut v = preset.vehicle(prop);
+    for (i, m) in v.motors.iter_mut().enumerate() {
+        let (x, y) = (m.position_body_m.x, m.position_body_m.y);
+        match preset {
+            Preset::VTail => {
+                if i == 1 || i == 3 {
+                    m.tilt_x_rad = -y.signum() * tilt_deg.to_radians();
+                }
+            }
+            Preset::Dihedral | Preset::Normal => {
+                m.tilt_x_rad = -y.signum() * tilt_deg.to_radians();
+                m.tilt_y_rad = -x.signum() * tilt_deg.to_radians();
+            }
+        }
+    }
+    v
+}
+
+/// Authority and hover power against tilt, one trim per angle.
+pub fn tilt_sweep(
+    preset: crate::physics::presets::Preset,
+    tilts_deg: &[f64],
+    max_rpm: f64,
+    threads: usize,
+) -> Vec<Result<SweepPoint, crate::physics::ModelError>> {
+    let prop = crate::physics::Propeller::apc_9x45mr();
+    let env = crate::physics::Environment::default();
+    crate::sweep::parallel_map(tilts_deg.len(), threads, |k| {
+        let tilt_deg = tilts_deg[k];
+        let v = tilted(preset, tilt_deg, &prop);
+        let t = crate::physics::trim::trim(&v, &env)?;
+        let a = authority(&v, env.air_density_kg_m3, &t.rpm, max_rpm);
+        Ok(SweepPoint {
+            tilt_deg,
+            yaw_authority_n_m: a.yaw_n_m,
+            pitch_authority_n_m: a.pitch_n_m,
+            roll_authority_n_m: a.roll_n_m,
+            hover_power_w: static_power_w(&v, env.air_density_kg_m3, &t.rpm),
+            trim_rpm: t.rpm,
+            rank: a.rank,
+            uncontrollable: a.uncontrollable,
+        })
+    })
+}

@@ -16,6 +16,7 @@ pub mod experiments;
 pub mod per3;
 pub mod presets;
 pub mod propeller;
+pub mod px4;
 pub mod scenario;
 pub mod sim;
 pub mod trim;

@@ -424,7 +424,7 @@ impl ScenarioFile {
     /// Writes TOML that [`ScenarioFile::from_toml`] reads back.
     pub fn to_toml(&self) -> String {
         // Serialising plain structs of numbers and strings cannot fail.
-        toml::to_string_pretty(self).unwrap_or_else(|e| format!("# could not write TOML: {e}\n"))
+        toml::to_string(self).unwrap_or_else(|e| format!("# could not write TOML: {e}\n"))
     }
 
     /// Checks every value and builds the scenario.

@@ -48,7 +48,6 @@ pub struct Simulator {
     motor_rpm: Vec<f64>,
     held: Held,
     outputs: Vec<MotorOutput>,
-    scratch: Vec<MotorOutput>,
 }
 
 impl Simulator {
@@ -75,7 +74,6 @@ impl Simulator {
             motor_rpm: vec![0.0; n],
             held: Held::default(),
             outputs: vec![MotorOutput::default(); n],
-            scratch: vec![MotorOutput::default(); n],
         })
     }
 
@@ -92,10 +90,10 @@ impl Simulator {
         vehicle.validate()?;
         let n = vehicle.motors.len();
         self.model = Model::new(&vehicle, &self.env);
+        self.held = Held::default();
         self.vehicle = vehicle;
         self.motor_rpm.resize(n, 0.0);
         self.outputs.resize(n, MotorOutput::default());
-        self.scratch.resize(n, MotorOutput::default());
         Ok(())
     }
 
@@ -103,6 +101,7 @@ impl Simulator {
     pub fn set_environment(&mut self, env: Environment) -> Result<(), ModelError> {
         env.validate()?;
         self.model = Model::new(&self.vehicle, &env);
+        self.held = Held::default();
         self.env = env;
         Ok(())
     }
@@ -190,13 +189,13 @@ impl Simulator {
         let k1 = self.model.derivative(&s0, &self.held, &mut self.outputs);
         let k2 = self
             .model
-            .derivative(&s0.advanced(&k1, 0.5 * dt), &self.held, &mut self.scratch);
+            .derivative_quiet(&s0.advanced(&k1, 0.5 * dt), &self.held);
         let k3 = self
             .model
-            .derivative(&s0.advanced(&k2, 0.5 * dt), &self.held, &mut self.scratch);
+            .derivative_quiet(&s0.advanced(&k2, 0.5 * dt), &self.held);
         let k4 = self
             .model
-            .derivative(&s0.advanced(&k3, dt), &self.held, &mut self.scratch);
+            .derivative_quiet(&s0.advanced(&k3, dt), &self.held);
         let sixth = dt / 6.0;
         let mut s = State {
             position_nav_m: s0.position_nav_m
@@ -234,13 +233,13 @@ impl Simulator {
         if !s.is_finite() {
             return fail("the state is no longer finite (NaN or infinity)".into());
         }
-        if s.position_nav_m.length() > limits::POSITION_M {
+        if s.position_nav_m.length_squared() > limits::POSITION_M * limits::POSITION_M {
             return fail(format!("position left the {} m limit", limits::POSITION_M));
         }
-        if s.velocity_nav_m_s.length() > limits::SPEED_M_S {
+        if s.velocity_nav_m_s.length_squared() > limits::SPEED_M_S * limits::SPEED_M_S {
             return fail(format!("speed passed the {} m/s limit", limits::SPEED_M_S));
         }
-        if s.rate_body_rad_s.length() > limits::RATE_RAD_S {
+        if s.rate_body_rad_s.length_squared() > limits::RATE_RAD_S * limits::RATE_RAD_S {
             return fail(format!(
                 "body rate passed the {} rad/s limit (the vehicle tumbles)",
                 limits::RATE_RAD_S
