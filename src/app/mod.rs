@@ -70,6 +70,11 @@ pub struct TiltlabApp {
     last_time_s: Option<f64>,
     /// The number of frames drawn.
     pub frames: u64,
+    /// The fragment last written to the page URL.
+    #[allow(dead_code)]
+    shared_fragment: Option<String>,
+    /// Dropped files read so far: (name, contents).
+    dropped: Arc<std::sync::Mutex<Vec<(String, Result<Vec<u8>, String>)>>>,
 }
 
 impl TiltlabApp {
@@ -92,6 +97,8 @@ impl TiltlabApp {
             frame_ms: Default::default(),
             last_time_s: None,
             frames: 0,
+            shared_fragment: None,
+            dropped: Default::default(),
         };
         if options.restore {
             if let Some(session) = cc
@@ -107,6 +114,36 @@ impl TiltlabApp {
         style.animation_time = 0.0;
         cc.egui_ctx.set_global_style(style);
         app
+    }
+
+    /// Applies a share link's fragment; a malformed one is refused with a
+    /// notice and the current configuration stays.
+    pub fn open_fragment(&mut self, fragment: &str) {
+        match LiveConfig::from_fragment(fragment) {
+            Ok(Some(config)) => match LiveSim::from_config(config) {
+                Ok(mut live) => {
+                    live.time_scale = self.live.time_scale;
+                    self.live = live;
+                }
+                Err(e) => self.live.notice = Some(format!("share link refused: {e}")),
+            },
+            Ok(None) => {}
+            Err(e) => self.live.notice = Some(format!("{e}; kept the current configuration")),
+        }
+    }
+
+    /// Opens a dropped or chosen scenario file.
+    pub fn open_scenario_text(&mut self, name: &str, text: &str) {
+        let result = crate::physics::scenario::ScenarioFile::from_toml(text)
+            .and_then(|f| f.to_scenario(None))
+            .map_err(|e| e.to_string())
+            .and_then(|sc| LiveConfig::from_scenario(&sc));
+        match result.and_then(LiveSim::from_config) {
+            Ok(live) => self.live = live,
+            Err(e) => {
+                self.live.notice = Some(format!("{name}: {e}; kept the current configuration"))
+            }
+        }
     }
 
     fn restore(&mut self, s: Session) {
@@ -327,6 +364,19 @@ impl TiltlabApp {
                     .text("thrust arrow m/N"),
             );
         });
+        ui.collapsing("Share and keep", |ui| {
+            ui.label(RichText::new("The page URL holds the configuration; drop a scenario .toml onto the window to open it.").small());
+            if ui.button("Copy share link").clicked() {
+                let link = self.share_link();
+                ui.ctx().copy_text(link);
+            }
+            if ui.button("Download scenario .toml").clicked() {
+                match self.live.scenario_toml() {
+                    Ok(text) => self.download("tiltlab-scenario.toml", &text),
+                    Err(e) => self.live.notice = Some(e),
+                }
+            }
+        });
         ui.separator();
         ui.label(RichText::new(format!("backend: {}", self.backend)).weak());
         ui.label(
@@ -502,6 +552,110 @@ impl TiltlabApp {
     }
 }
 
+impl TiltlabApp {
+    /// A link that restores the current configuration.
+    pub fn share_link(&self) -> String {
+        let fragment = self.live.config.to_fragment();
+        #[cfg(target_arch = "wasm32")]
+        if let Some(w) = web_sys::window() {
+            let loc = w.location();
+            let base = format!(
+                "{}{}",
+                loc.origin().unwrap_or_default(),
+                loc.pathname().unwrap_or_default()
+            );
+            return format!("{base}#{fragment}");
+        }
+        format!("#{fragment}")
+    }
+
+    /// Reads files dropped on the window (asynchronously on the web) and opens them as scenarios.
+    fn take_dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+        for f in dropped {
+            let name = f
+                .path()
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "dropped file".into());
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                let bytes = f.bytes();
+                self.dropped.lock().map(|mut v| v.push((name, bytes))).ok();
+            }
+            #[cfg(target_arch = "wasm32")]
+            {
+                let slot = self.dropped.clone();
+                let ctx = ctx.clone();
+                wasm_bindgen_futures::spawn_local(async move {
+                    let bytes = f.bytes_async().await;
+                    slot.lock().map(|mut v| v.push((name, bytes))).ok();
+                    ctx.request_repaint();
+                });
+            }
+        }
+        let ready: Vec<_> = self
+            .dropped
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default();
+        for (name, bytes) in ready {
+            match bytes
+                .map_err(|e| e.to_string())
+                .and_then(|b| String::from_utf8(b).map_err(|_| "not UTF-8 text".to_owned()))
+            {
+                Ok(text) => self.open_scenario_text(&name, &text),
+                Err(e) => self.live.notice = Some(format!("{name}: {e}")),
+            }
+        }
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn update_fragment(&mut self) {
+        use wasm_bindgen::JsValue;
+        let fragment = self.live.config.to_fragment();
+        if self.shared_fragment.as_deref() != Some(fragment.as_str()) {
+            if let Some(h) = web_sys::window().and_then(|w| w.history().ok()) {
+                let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{fragment}")));
+            }
+            self.shared_fragment = Some(fragment);
+        }
+    }
+
+    /// Offers `text` as a download (browser) or writes it to the working directory (native).
+    fn download(&mut self, name: &str, text: &str) {
+        #[cfg(target_arch = "wasm32")]
+        {
+            use wasm_bindgen::JsCast;
+            let doc = web_sys::window().and_then(|w| w.document());
+            let a = doc
+                .as_ref()
+                .and_then(|d| d.create_element("a").ok())
+                .and_then(|e| e.dyn_into::<web_sys::HtmlAnchorElement>().ok());
+            if let Some(a) = a {
+                let encoded: String = text
+                    .bytes()
+                    .map(|b| {
+                        if b.is_ascii_alphanumeric() {
+                            (b as char).to_string()
+                        } else {
+                            format!("%{b:02X}")
+                        }
+                    })
+                    .collect();
+                a.set_href(&format!("data:text/plain;charset=utf-8,{encoded}"));
+                a.set_download(name);
+                a.click();
+            }
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        match std::fs::write(name, text) {
+            Ok(()) => self.live.notice = Some(format!("wrote {name}")),
+            Err(e) => self.live.notice = Some(format!("{name}: {e}")),
+        }
+    }
+}
+
 /// One text font (Ubuntu Light, as egui ships it) plus egui's small icon font.
 /// egui's full default set adds emoji and monospace fonts worth about 1 MB to
 /// the web download; the app needs neither.
@@ -573,6 +727,9 @@ impl eframe::App for TiltlabApp {
             }
         }
         self.frames += 1;
+        self.take_dropped_files(ui.ctx());
+        #[cfg(target_arch = "wasm32")]
+        self.update_fragment();
 
         egui::Panel::left("controls")
             .default_size(300.0)

@@ -74,6 +74,13 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// One hour (or --hours) of uncontrolled flight from trim per preset: no NaN, or the guard's message.
+    Longrun {
+        #[arg(long, default_value_t = 1.0)]
+        hours: f64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Control authority and hover power against tilt angle (one trim per angle).
     Sweep {
         /// vtail (rear axes toward each other) or dihedral (every axis toward the centre).
@@ -162,6 +169,35 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Paper { out, json } => paper::run(&out, json),
+        Command::Longrun { hours, json } => {
+            if !(hours.is_finite() && hours > 0.0 && hours <= 100.0) {
+                return Err(format!("--hours: must be within (0, 100], got {hours}"));
+            }
+            let runs: Vec<_> = tiltlab::sweep::parallel_map(3, 0, |i| {
+                tiltlab::physics::bench::long_run(Preset::ALL[i], hours * 3600.0)
+            });
+            if json {
+                outln!(
+                    "{}",
+                    serde_json::to_string(&runs).map_err(|e| e.to_string())?
+                );
+            } else {
+                for r in &runs {
+                    let end = r.stopped.as_deref().unwrap_or("completed");
+                    outln!(
+                        "{:<9} {:>10.1} s of {:>8.0} s, non-finite state seen: {}  ({end})",
+                        r.preset,
+                        r.simulated_s,
+                        r.requested_s,
+                        r.non_finite_seen
+                    );
+                }
+            }
+            if runs.iter().any(|r| r.non_finite_seen) {
+                return Err("a non-finite state got past the guard".into());
+            }
+            Ok(())
+        }
         Command::Bench { json, threads } => bench::run(json, threads),
         Command::Sweep {
             preset,

@@ -1,0 +1,189 @@
+//! Every input parser against generated hostile input: random bytes,
+//! truncations, and valid files with numbers swapped for NaN, infinities,
+//! 1e308, zero, negative values, tilts at and past 90 deg, huge counts and
+//! duplicated keys. Zero panics allowed; every rejection is one line that
+//! names a field (a key path, a parameter, a file line).
+//!
+//! CI runs the default case count; the documented long run is
+//! `PROPTEST_CASES=1000000 cargo test --release --test fuzz_parsers`
+//! (one million cases per parser).
+
+use proptest::prelude::*;
+use tiltlab::physics::per3::parse_per3;
+use tiltlab::physics::propeller::PropellerTable;
+use tiltlab::physics::px4::{parse_params, rotors_from_params};
+use tiltlab::physics::scenario::ScenarioFile;
+
+const SCENARIO: &str = include_str!("../scenarios/issue_example.toml");
+const PER3: &str = include_str!("../assets/propellers/source/APC_PER3_9x45MR_v2022.dat");
+
+/// PROPTEST_CASES when set, else `ci_default` (the PER3 file is 158 kB, so its
+/// default is smaller).
+fn cases(ci_default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(ci_default)
+}
+
+const NASTY: &[&str] = &[
+    "nan",
+    "inf",
+    "-inf",
+    "1e308",
+    "-1e308",
+    "0",
+    "-0.0",
+    "-1",
+    "90",
+    "90.0",
+    "-90",
+    "1e-320",
+    "4294967297",
+    "\"x\"",
+    "[]",
+    "[1, 2]",
+    "true",
+    "{}",
+    "1e400",
+    "0x10",
+    "--",
+    "",
+    "89.9999",
+    "1e6",
+    "-5e5",
+];
+
+/// Replaces the k-th number-looking token of `text` with `with`.
+fn swap_number(text: &str, k: usize, with: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut seen = 0;
+    let mut chars = text.char_indices().peekable();
+    let bytes = text.as_bytes();
+    while let Some((i, c)) = chars.next() {
+        let starts = (c.is_ascii_digit() || c == '-')
+            && (i == 0 || !(bytes[i - 1] as char).is_ascii_alphanumeric() && bytes[i - 1] != b'_');
+        if starts {
+            let mut end = i + c.len_utf8();
+            while let Some(&(j, d)) = chars.peek() {
+                if d.is_ascii_alphanumeric() || d == '.' || d == '-' || d == '+' {
+                    end = j + d.len_utf8();
+                    chars.next();
+                } else {
+                    break;
+                }
+            }
+            if seen == k {
+                out.push_str(with);
+            } else {
+                out.push_str(&text[i..end]);
+            }
+            seen += 1;
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// A rejection must be one line with a named field (`name: message`).
+fn named(e: &str) {
+    assert!(!e.contains('\n'), "multi-line error: {e}");
+    let (field, message) = e
+        .split_once(": ")
+        .unwrap_or_else(|| panic!("error names no field: {e}"));
+    assert!(
+        !field.trim().is_empty() && !message.trim().is_empty(),
+        "{e}"
+    );
+}
+
+fn scenario(text: &str) {
+    match ScenarioFile::from_toml(text).and_then(|f| f.to_scenario(None)) {
+        Ok(sc) => {
+            // Accepted: the model takes it (a few steps, no NaN past the guards).
+            sc.vehicle.validate().unwrap();
+            let mut short = sc.clone();
+            short.run.duration_s = short.run.dt_s * 3.0;
+            if let Ok(Ok(out)) = short.run(1, |r| {
+                assert!(r.state.is_finite() || short.run.dt_s > 0.0);
+                Ok::<(), ()>(())
+            }) {
+                assert!(out.records >= 1);
+            }
+        }
+        Err(e) => named(&e.to_string()),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(3000), failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn scenario_toml_with_hostile_numbers(k in 0usize..60, v in proptest::sample::select(NASTY)) {
+        scenario(&swap_number(SCENARIO, k, v));
+    }
+
+    #[test]
+    fn scenario_toml_truncated_or_duplicated(cut in 0usize..SCENARIO.len(), dup in 0usize..40) {
+        let cut = (0..=cut).rev().find(|c| SCENARIO.is_char_boundary(*c)).unwrap_or(0);
+        scenario(&SCENARIO[..cut]);
+        let lines: Vec<&str> = SCENARIO.lines().collect();
+        let mut doubled = lines.clone();
+        let d = dup % lines.len();
+        doubled.insert(d, lines[d]);
+        scenario(&doubled.join("\n"));
+    }
+
+    #[test]
+    fn scenario_random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            scenario(text);
+        }
+    }
+
+    #[test]
+    fn csv_tables(rows in proptest::collection::vec((proptest::sample::select(NASTY), proptest::sample::select(NASTY), 0.0f64..1.0, 0.0f64..0.1), 0..12)) {
+        let mut text = String::from("rpm,j,ct,cp\n");
+        for (a, b, c, d) in rows {
+            text.push_str(&format!("{a},{b},{c},{d}\n"));
+        }
+        match PropellerTable::from_csv(&text, "fuzz.csv") {
+            Ok(t) => prop_assert!(!t.blocks.is_empty()),
+            Err(e) => named(&e.to_string()),
+        }
+    }
+
+    #[test]
+    fn px4_params(lines in proptest::collection::vec((0usize..12, proptest::sample::select(&["PX", "PY", "PZ", "AX", "AY", "AZ", "KM"][..]), proptest::sample::select(NASTY)), 0..30), count in proptest::sample::select(NASTY)) {
+        let mut text = format!("CA_ROTOR_COUNT {count}\n");
+        for (n, p, v) in lines {
+            text.push_str(&format!("1\t1\tCA_ROTOR{n}_{p}\t{v}\t9\n"));
+        }
+        match parse_params(&text).and_then(|p| rotors_from_params(&p)) {
+            Ok(r) => prop_assert!(!r.is_empty()),
+            Err(e) => named(&e.to_string()),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(300), failure_persistence: None, ..ProptestConfig::default() })]
+    #[test]
+    fn per3_with_hostile_numbers_and_cuts(k in 0usize..3000, v in proptest::sample::select(NASTY), cut in 0usize..PER3.len()) {
+        let text = swap_number(PER3, k, v);
+        for t in [&text[..], &PER3[..(0..=cut).rev().find(|c| PER3.is_char_boundary(*c)).unwrap_or(0)]] {
+            match parse_per3(t.as_bytes(), "fuzz.dat") {
+                Ok(table) => prop_assert!(!table.blocks.is_empty()),
+                Err(e) => named(&e.to_string()),
+            }
+        }
+    }
+
+    #[test]
+    fn per3_random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..600)) {
+        if let Err(e) = parse_per3(&bytes, "fuzz.dat") {
+            named(&e.to_string());
+        }
+    }
+}

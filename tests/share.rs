@@ -1,0 +1,112 @@
+//! Sharing and keeping work: the URL fragment restores a configuration, a
+//! malformed link is refused by name and changes nothing, a scenario file
+//! opens in the app; the fragment and the embedding API's JSON are fuzzed.
+#![cfg(all(feature = "viewer", feature = "cli"))]
+
+use proptest::prelude::*;
+use tiltlab::app::config::LiveConfig;
+use tiltlab::app::live::LiveSim;
+use tiltlab::physics::presets::Preset;
+
+#[test]
+fn the_fragment_round_trips_a_configuration() {
+    let mut live = LiveSim::new(Preset::VTail);
+    live.apply_patch_json(r#"{"tilt_deg": [[1,2],[33,-4],[0,0],[-30,5]], "mass_kg": 1.7}"#)
+        .unwrap();
+    let frag = live.config.to_fragment();
+    assert!(frag.starts_with("config=") && !frag.contains(' ') && !frag.contains('#'));
+    let back = LiveConfig::from_fragment(&format!("#{frag}"))
+        .unwrap()
+        .unwrap();
+    assert_eq!(back, live.config);
+    assert_eq!(LiveConfig::from_fragment("").unwrap(), None);
+    assert_eq!(LiveConfig::from_fragment("#").unwrap(), None);
+}
+
+#[test]
+fn malformed_links_are_refused_by_name() {
+    let good = LiveConfig::preset(Preset::Dihedral).to_fragment();
+    for (frag, needle) in [
+        ("#other=1".to_owned(), "expected"),
+        ("#config=%7B".to_owned(), "share link"),
+        ("#config=%ZZ".to_owned(), "escape"),
+        ("#config=%E2%28".to_owned(), "UTF-8"),
+        (good.replace("14.0", "95.0"), "tilt_deg"),
+        (good.replace("1.2", "-1.2"), "mass_kg"),
+        (good.replace("%22cw%22", "%22up%22"), "spin"),
+        (format!("#config={}", "A".repeat(20000)), "longer"),
+    ] {
+        let err = LiveConfig::from_fragment(&frag).unwrap_err();
+        assert!(err.contains(needle), "{frag:.60}: `{err}` lacks `{needle}`");
+    }
+}
+
+#[test]
+fn a_scenario_file_opens_in_the_app() {
+    let text = std::process::Command::new(env!("CARGO_BIN_EXE_tiltlab"))
+        .args(["scenario", "dihedral", "pitch"])
+        .output()
+        .unwrap()
+        .stdout;
+    let sc =
+        tiltlab::physics::scenario::ScenarioFile::from_toml(std::str::from_utf8(&text).unwrap())
+            .unwrap()
+            .to_scenario(None)
+            .unwrap();
+    let config = LiveConfig::from_scenario(&sc).unwrap();
+    assert_eq!(config.preset, "dihedral");
+    let hexa = tiltlab::physics::scenario::ScenarioFile::from_toml(include_str!(
+        "../scenarios/issue_example.toml"
+    ))
+    .unwrap()
+    .to_scenario(None)
+    .unwrap();
+    let mut six = hexa.clone();
+    six.vehicle.motors.push(six.vehicle.motors[0].clone());
+    assert!(LiveConfig::from_scenario(&six)
+        .unwrap_err()
+        .contains("motors"));
+}
+
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3000)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn fragments_never_panic(s in ".{0,300}") {
+        if let Err(e) = LiveConfig::from_fragment(&s) {
+            prop_assert!(e.starts_with("share link"));
+        }
+    }
+
+    #[test]
+    fn mutated_fragments_never_panic(k in 0usize..400, c in any::<char>()) {
+        let good = LiveConfig::preset(Preset::VTail).to_fragment();
+        let mut chars: Vec<char> = good.chars().collect();
+        let k = k % chars.len();
+        chars[k] = c;
+        let s: String = chars.into_iter().collect();
+        if let Ok(Some(cfg)) = LiveConfig::from_fragment(&s) {
+            prop_assert!(cfg.to_vehicle().is_ok());
+        }
+    }
+
+    #[test]
+    fn set_config_json_never_panics(json in r#"\{("(tilt_deg|rpm|mass_kg|preset|paused|time_scale|spin|arm_m|base_rpm|inertia_kg_m2|trim)": (-?[0-9]{1,4}(\.[0-9])?|1e308|NaN|"[a-z]{0,6}"|\[[-0-9., \[\]]{0,40}\]|true|null),? ?){0,4}\}"#) {
+        let mut live = LiveSim::new(Preset::Normal);
+        let before = live.config.clone();
+        match live.apply_patch_json(&json) {
+            Ok(()) => prop_assert!(live.vehicle().validate().is_ok()),
+            Err(e) => {
+                prop_assert!(e.contains(':'), "{e}");
+                prop_assert_eq!(&live.config, &before);
+            }
+        }
+    }
+}
