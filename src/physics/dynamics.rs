@@ -4,7 +4,9 @@ use std::f64::consts::TAU;
 
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::physics::propeller::{Coefficients, PropellerKind, PropellerTable, RpmBracket};
+use crate::physics::propeller::{
+    Coefficients, LinearSegment, PropellerKind, PropellerTable, RpmBracket,
+};
 use crate::physics::vehicle::{Environment, Vehicle};
 
 /// The rigid body's state.
@@ -125,6 +127,8 @@ pub(crate) struct MotorHeld {
     /// 1 / (n D), or 0 at standstill (J is then reported as 0).
     pub inv_n_d: f64,
     pub bracket: RpmBracket,
+    /// The table's linear piece around this step's starting J (see [`LinearSegment`]).
+    pub segment: LinearSegment,
 }
 
 /// The vehicle compiled for fast evaluation.
@@ -230,10 +234,28 @@ impl Model {
                     0.0
                 },
                 bracket,
+                segment: LinearSegment::EMPTY,
             });
             h += (m.h_factor * n) * m.dir_body;
         }
         held.rotor_momentum_body = h;
+    }
+
+    /// Finds each table motor's linear piece around its J at state `s` (call
+    /// after [`Self::hold`], once per step).
+    pub fn update_segments(&self, s: &State, held: &mut Held) {
+        let air_body = s.nav_from_body.inverse() * (s.velocity_nav_m_s - self.wind_nav_m_s);
+        for (m, h) in self.motors.iter().zip(held.motors.iter_mut()) {
+            let j = (air_body.dot(m.dir_body) + s.rate_body_rad_s.dot(m.r_cross_d)) * h.inv_n_d;
+            let seg = &h.segment;
+            if j >= seg.j_lo && j <= seg.j_hi {
+                continue;
+            }
+            h.segment = match &m.prop {
+                PropModel::Table(t) => t.segment(h.bracket, j),
+                PropModel::Constant { .. } => LinearSegment::EMPTY,
+            };
+        }
     }
 
     /// Body-frame wrench of all motors (thrust, drag torque, gyroscopic) at a
@@ -265,7 +287,13 @@ impl Model {
             // V = (v_b + w x r - wind_b) . d, with (w x r) . d = w . (r x d)  (eq. 12, corrected).
             let v_axial = air_body_m_s.dot(m.dir_body) + rate_body_rad_s.dot(m.r_cross_d);
             let j = v_axial * h.inv_n_d; // eq. 7
+            let seg = &h.segment;
             let c = match &m.prop {
+                PropModel::Table(_) if j >= seg.j_lo && j <= seg.j_hi => Coefficients {
+                    ct: seg.ct0 + seg.ct1 * j,
+                    cp: seg.cp0 + seg.cp1 * j,
+                    below_data: false,
+                },
                 PropModel::Table(t) => t.at_bracket(h.bracket, j),
                 PropModel::Constant { ct, cp } => Coefficients {
                     ct: *ct,

@@ -122,6 +122,67 @@ impl RpmBlock {
     }
 }
 
+/// The table around one operating point, linear in J: within
+/// `j_lo <= J <= j_hi` the bilinear interpolation at the held rpm equals
+/// `ct0 + ct1 J` and `cp0 + cp1 J` exactly (up to rounding), because both
+/// tabulated rpms are linear in J between the same pair of their rows. A
+/// step's RK4 stages move J very little, so they mostly stay inside; outside,
+/// the full lookup runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearSegment {
+    pub j_lo: f64,
+    pub j_hi: f64,
+    pub ct0: f64,
+    pub ct1: f64,
+    pub cp0: f64,
+    pub cp1: f64,
+}
+
+impl LinearSegment {
+    /// A segment that contains no J (always use the full lookup).
+    pub const EMPTY: Self = Self {
+        j_lo: f64::INFINITY,
+        j_hi: f64::NEG_INFINITY,
+        ct0: 0.0,
+        ct1: 0.0,
+        cp0: 0.0,
+        cp1: 0.0,
+    };
+}
+
+impl RpmBlock {
+    /// Row i with j[i] <= j < j[i+1], if j is inside the rows.
+    fn row(&self, j: f64) -> Option<usize> {
+        let n = self.j.len();
+        if n < 2 || !(j >= self.j0 && j < self.j[n - 1]) {
+            return None;
+        }
+        let mut i = (((j - self.j0) * self.inv_step) as usize).min(n - 2);
+        while i > 0 && self.j[i] > j {
+            i -= 1;
+        }
+        while i + 2 < n && self.j[i + 1] <= j {
+            i += 1;
+        }
+        Some(i)
+    }
+
+    /// (interval, intercept and slope of CT and CP) of row i's piece.
+    fn piece(&self, i: usize) -> (f64, f64, f64, f64, f64, f64) {
+        let dj = self.j[i + 1] - self.j[i];
+        let ct1 = (self.ct[i + 1] - self.ct[i]) / dj;
+        let cp1 = (self.cp[i + 1] - self.cp[i]) / dj;
+        (
+            self.j[i],
+            self.j[i + 1],
+            self.ct[i] - ct1 * self.j[i],
+            ct1,
+            self.cp[i] - cp1 * self.j[i],
+            cp1,
+        )
+    }
+}
+
 /// A propeller table: blocks at strictly increasing rpm.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PropellerTable {
@@ -213,6 +274,40 @@ impl PropellerTable {
             ct: ct_lo + w * (ct_hi - ct_lo),
             cp: cp_lo + w * (cp_hi - cp_lo),
             below_data: below || below_hi,
+        }
+    }
+
+    /// The linear piece of the table around advance ratio `j` at a held rpm
+    /// ([`LinearSegment::EMPTY`] outside the rows, where edge holding applies).
+    pub fn segment(&self, bracket: RpmBracket, j: f64) -> LinearSegment {
+        let lo = &self.blocks[bracket.lo];
+        let Some(i) = lo.row(j) else {
+            return LinearSegment::EMPTY;
+        };
+        let (a0, a1, c0, c1, p0, p1) = lo.piece(i);
+        if bracket.w_hi == 0.0 {
+            return LinearSegment {
+                j_lo: a0,
+                j_hi: a1,
+                ct0: c0,
+                ct1: c1,
+                cp0: p0,
+                cp1: p1,
+            };
+        }
+        let hi = &self.blocks[bracket.hi];
+        let Some(k) = hi.row(j) else {
+            return LinearSegment::EMPTY;
+        };
+        let (b0, b1, d0, d1, q0, q1) = hi.piece(k);
+        let w = bracket.w_hi;
+        LinearSegment {
+            j_lo: a0.max(b0),
+            j_hi: a1.min(b1),
+            ct0: c0 + w * (d0 - c0),
+            ct1: c1 + w * (d1 - c1),
+            cp0: p0 + w * (q0 - p0),
+            cp1: p1 + w * (q1 - p1),
         }
     }
 
