@@ -3,6 +3,9 @@
 //! [`physics`] is the one flight-model core (no UI, GPU or web dependency);
 //! the app (feature `viewer`), the CLI and the tests all call it.
 
+// `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it is also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod physics;
 pub mod sweep;
 

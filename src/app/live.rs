@@ -82,6 +82,7 @@ impl LiveSim {
         let config = LiveConfig::preset(preset);
         let mut s = Self::from_config(config).unwrap_or_else(|_| unreachable!("presets are valid"));
         s.trim();
+        s.reset();
         s
     }
 
@@ -270,11 +271,11 @@ impl LiveSim {
                 });
             }
         }
-        if k % SAMPLE_EVERY_STEPS == 0 {
+        if k.is_multiple_of(SAMPLE_EVERY_STEPS) {
             self.refresh_outputs();
             self.record();
         }
-        if k % TRAIL_EVERY_STEPS == 0 {
+        if k.is_multiple_of(TRAIL_EVERY_STEPS) {
             self.trail.push_back(self.sim.state().position_nav_m);
             while self.trail.len() > TRAIL_POINTS {
                 self.trail.pop_front();

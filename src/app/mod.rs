@@ -42,6 +42,9 @@ impl Default for AppOptions {
     }
 }
 
+/// Files dropped on the window and read so far: (name, contents or error).
+type DroppedFiles = Arc<std::sync::Mutex<Vec<(String, Result<Vec<u8>, String>)>>>;
+
 /// What is saved between sessions.
 #[derive(serde::Serialize, serde::Deserialize)]
 struct Session {
@@ -74,7 +77,7 @@ pub struct TiltlabApp {
     #[allow(dead_code)]
     shared_fragment: Option<String>,
     /// Dropped files read so far: (name, contents).
-    dropped: Arc<std::sync::Mutex<Vec<(String, Result<Vec<u8>, String>)>>>,
+    dropped: DroppedFiles,
 }
 
 impl TiltlabApp {
@@ -390,8 +393,10 @@ impl TiltlabApp {
 
     fn plots_ui(&self, ui: &mut egui::Ui) {
         let h = &self.live.history;
+        // At most about 800 points a line: plenty for a plot a few hundred pixels wide.
+        let stride = h.len().div_ceil(800).max(1);
         let series = |f: &dyn Fn(&live::Sample) -> f64| -> Vec<[f64; 2]> {
-            h.iter().map(|s| [s.t_s, f(s)]).collect()
+            h.iter().step_by(stride).map(|s| [s.t_s, f(s)]).collect()
         };
         let link = egui::Id::unique("tiltlab-plots");
         let height = ((ui.available_height() - 20.0) / 2.0).max(80.0);

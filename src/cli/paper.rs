@@ -144,6 +144,8 @@ fn write_csv(path: &Path, r: &PaperRun) -> Result<(), String> {
 }
 
 type Series<'a> = (String, Vec<(f64, f64)>, RGBColor);
+/// (file name, title, panels of (caption, series)).
+type Figure<'a> = (&'a str, &'a str, Vec<(String, Vec<Series<'a>>)>);
 
 const COLOURS: [RGBColor; 4] = [
     RGBColor(214, 39, 40),
@@ -206,7 +208,7 @@ fn draw(path: &Path, title: &str, panels: &[(String, Vec<Series>)]) -> Result<()
                 y1 = y1.max(y);
             }
         }
-        if !(x1 > x0) {
+        if x1 <= x0 || x1.is_nan() {
             x1 = x0 + 1.0;
         }
         let pad = ((y1 - y0) * 0.08).max(1e-6);
@@ -258,7 +260,7 @@ fn write_figures(out: &Path, runs: &[PaperRun]) -> Result<Vec<String>, String> {
     };
     let vt = |e| &find(runs, Preset::VTail, e).records;
     let dh = |e| &find(runs, Preset::Dihedral, e).records;
-    let figs: Vec<(&str, &str, Vec<(String, Vec<Series>)>)> = vec![
+    let figs: Vec<Figure> = vec![
         ("fig4_yaw_angles.svg", "Fig. 4: angles during the yaw input (t = 1 s, M1 M2 +1000 rpm, M3 M4 -1000 rpm, 0.06 s)", by_preset(Yaw)),
         (
             "fig5_vtail_yaw_airspeed.svg",

@@ -10,6 +10,9 @@ use crate::physics::error::ModelError;
 use crate::physics::propeller::{PropellerTable, RpmBlock};
 
 /// Parses PER3 bytes. `source` names the file in error messages.
+/// A block being read: (rpm, header line, rows of (J, CT, CP)).
+type OpenBlock = Option<(f64, usize, Vec<(f64, f64, f64)>)>;
+
 pub fn parse_per3(bytes: &[u8], source: &str) -> Result<PropellerTable, ModelError> {
     let err = |line: usize, message: String| ModelError::PropellerData {
         source_name: source.to_owned(),
@@ -25,10 +28,8 @@ pub fn parse_per3(bytes: &[u8], source: &str) -> Result<PropellerTable, ModelErr
         err(line, "not valid UTF-8 text".into())
     })?;
     let mut blocks: Vec<RpmBlock> = Vec::new();
-    let mut current: Option<(f64, usize, Vec<(f64, f64, f64)>)> = None;
-    let finish = |cur: Option<(f64, usize, Vec<(f64, f64, f64)>)>,
-                  blocks: &mut Vec<RpmBlock>|
-     -> Result<(), ModelError> {
+    let mut current: OpenBlock = None;
+    let finish = |cur: OpenBlock, blocks: &mut Vec<RpmBlock>| -> Result<(), ModelError> {
         if let Some((rpm, line, rows)) = cur {
             if rows.is_empty() {
                 return Err(err(

@@ -254,7 +254,11 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
     std::fs::create_dir_all(&dist).map_err(|e| format!("dist: {e}"))?;
     eprintln!("xtask: wasm-bindgen {WASM_BINDGEN}");
     let mut b = wasm_bindgen_cli_support::Bindgen::new();
-    b.input_path(&wasm).out_name("tiltlab").typescript(false);
+    b.input_path(&wasm)
+        .out_name("tiltlab")
+        .typescript(false)
+        .remove_name_section(true)
+        .remove_producers_section(true);
     b.web(true).map_err(|e| e.to_string())?;
     b.omit_default_module_path(false);
     b.generate(&dist)
