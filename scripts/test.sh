@@ -11,7 +11,7 @@ stamp "setup"
 bash scripts/setup.sh
 
 stamp "cargo test (native: physics, CLI, rendering, UI)"
-cargo test --workspace --all-targets
+cargo test --all-targets
 
 stamp "cargo test --no-default-features (physics without the viewer)"
 cargo test --no-default-features --tests

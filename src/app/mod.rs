@@ -493,10 +493,10 @@ impl TiltlabApp {
         if response.hovered() {
             let (zoom, scroll) = ui.input(|i| (i.zoom_delta(), i.smooth_scroll_delta.y));
             self.camera.zoom(zoom * (scroll * 0.002).exp());
+            // Two fingers: pinch zooms (zoom_delta above), moving them together pans.
             if let Some(touch) = ui.input(|i| i.multi_touch()) {
-                self.camera.orbit(
-                    glam::Vec2::new(touch.translation_delta.x, touch.translation_delta.y) * 0.0,
-                );
+                let t = touch.translation_delta;
+                self.camera.pan(glam::Vec2::new(t.x, t.y), rect.height());
             }
         }
         if response.double_clicked() {
