@@ -83,3 +83,16 @@ fn the_rendered_app_shows_the_thrust_arrows() {
         "only {yellow} thrust-yellow pixels in the app image"
     );
 }
+
+#[test]
+fn the_effectiveness_panel_shows_the_rank_and_authority() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Control effectiveness").click();
+    h.step();
+    h.step();
+    h.get_by_label_contains("rank 4 of 4");
+    h.get_by_label_contains("authority at trim");
+    // M1's thrust moment about roll per newton: -r_y = -0.2 N m/N, shown in the grid.
+    h.get_by_label("-0.200");
+}

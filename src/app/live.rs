@@ -114,6 +114,10 @@ impl LiveSim {
         self.sim.vehicle()
     }
 
+    pub fn environment(&self) -> &Environment {
+        self.sim.environment()
+    }
+
     pub fn state(&self) -> &State {
         self.sim.state()
     }

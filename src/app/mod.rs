@@ -356,6 +356,7 @@ impl TiltlabApp {
                 self.live.notice = Some(e);
             }
         }
+        ui.collapsing("Control effectiveness", |ui| self.effectiveness_ui(ui));
         ui.collapsing("View", |ui| {
             ui.checkbox(&mut self.camera.follow, "follow the vehicle");
             ui.checkbox(&mut self.scene.show_drag_torque, "drag-torque vectors");
@@ -391,93 +392,105 @@ impl TiltlabApp {
         );
     }
 
+    /// The 6 x N effectiveness matrix at the current commands, and the
+    /// authority within 0..10000 rpm at the trim (physics::effectiveness).
+    fn effectiveness_ui(&self, ui: &mut egui::Ui) {
+        use crate::physics::effectiveness;
+        let v = self.live.vehicle();
+        let rpm = self.live.config.rpm_commands();
+        let a = effectiveness::matrix(v, &rpm);
+        ui.label(
+            RichText::new("Per newton of motor thrust: body force (N) and moment (N m)").small(),
+        );
+        egui::Grid::new("effectiveness")
+            .striped(true)
+            .show(ui, |ui| {
+                ui.label("");
+                for i in 0..v.motors.len() {
+                    ui.label(format!("M{}", i + 1));
+                }
+                ui.end_row();
+                for (r, row) in ["Fx", "Fy", "Fz", "L roll", "M pitch", "N yaw"]
+                    .iter()
+                    .enumerate()
+                {
+                    ui.label(*row);
+                    for i in 0..v.motors.len() {
+                        ui.monospace(format!("{:+.3}", a[(r, i)]));
+                    }
+                    ui.end_row();
+                }
+            });
+        let env = self.live.environment();
+        match crate::physics::trim::trim(v, env) {
+            Ok(t) => {
+                let au = effectiveness::authority(v, env.air_density_kg_m3, &t.rpm, 10000.0);
+                ui.label(format!(
+                    "authority at trim (0..10000 rpm): roll {:.3}, pitch {:.3}, yaw {:.3} N m",
+                    au.roll_n_m, au.pitch_n_m, au.yaw_n_m
+                ));
+                if au.uncontrollable.is_empty() {
+                    ui.label(format!("rank {} of 4 (lift, roll, pitch, yaw)", au.rank));
+                } else {
+                    ui.colored_label(
+                        Color32::from_rgb(230, 80, 60),
+                        format!(
+                            "rank {}: uncontrollable {}",
+                            au.rank,
+                            au.uncontrollable.join(", ")
+                        ),
+                    );
+                }
+            }
+            Err(e) => {
+                ui.colored_label(Color32::from_rgb(230, 80, 60), e.to_string());
+            }
+        }
+    }
+
     fn plots_ui(&self, ui: &mut egui::Ui) {
         let h = &self.live.history;
-        // At most about 800 points a line: plenty for a plot a few hundred pixels wide.
-        let stride = h.len().div_ceil(800).max(1);
-        let series = |f: &dyn Fn(&live::Sample) -> f64| -> Vec<[f64; 2]> {
-            h.iter().step_by(stride).map(|s| [s.t_s, f(s)]).collect()
-        };
+        let n = self.live.vehicle().motors.len();
         let link = egui::Id::unique("tiltlab-plots");
         let height = ((ui.available_height() - 20.0) / 2.0).max(80.0);
+        let plot = |ui: &mut egui::Ui, p: TimePlot<'_>| p.show(ui, h, link, height);
+        let motors = |unit: &str| (1..=n).map(|i| format!("M{i} {unit}")).collect::<Vec<_>>();
+        let axes = |names: [&str; 3]| names.map(String::from).to_vec();
         ui.columns(2, |cols| {
-            Plot::new("angles")
-                .height(height)
-                .include_y(-0.05)
-                .include_y(0.05)
-                .legend(Legend::default())
-                .link_axis(link, [true, false])
-                .x_axis_label("t (s)")
-                .show(&mut cols[0], |p| {
-                    for (k, name) in ["roll φ rad", "pitch θ rad", "yaw ψ rad"]
-                        .iter()
-                        .enumerate()
-                    {
-                        p.line(Line::new(
-                            *name,
-                            PlotPoints::from(series(&|s| s.euler_rad[k])),
-                        ));
-                    }
-                });
-            Plot::new("rates")
-                .height(height)
-                .include_y(-0.1)
-                .include_y(0.1)
-                .legend(Legend::default())
-                .link_axis(link, [true, false])
-                .x_axis_label("t (s)")
-                .show(&mut cols[1], |p| {
-                    for (k, name) in ["p rad/s", "q rad/s", "r rad/s"].iter().enumerate() {
-                        p.line(Line::new(
-                            *name,
-                            PlotPoints::from(series(&|s| s.rate_rad_s[k])),
-                        ));
-                    }
-                });
+            plot(
+                &mut cols[0],
+                TimePlot::new(
+                    "angles",
+                    axes(["roll φ rad", "pitch θ rad", "yaw ψ rad"]),
+                    0.05,
+                    &|s, k| s.euler_rad[k],
+                ),
+            );
+            plot(
+                &mut cols[1],
+                TimePlot::new(
+                    "rates",
+                    axes(["p rad/s", "q rad/s", "r rad/s"]),
+                    0.1,
+                    &|s, k| s.rate_rad_s[k],
+                ),
+            );
         });
         ui.columns(3, |cols| {
-            let n = self.live.vehicle().motors.len();
-            Plot::new("thrust")
-                .height(height)
-                .include_y(0.0)
-                .legend(Legend::default())
-                .link_axis(link, [true, false])
-                .show(&mut cols[0], |p| {
-                    for i in 0..n {
-                        p.line(Line::new(
-                            format!("M{} thrust N", i + 1),
-                            PlotPoints::from(series(&|s| s.thrust_n[i])),
-                        ));
-                    }
-                });
-            Plot::new("j")
-                .height(height)
-                .include_y(-0.02)
-                .include_y(0.02)
-                .legend(Legend::default())
-                .link_axis(link, [true, false])
-                .show(&mut cols[1], |p| {
-                    for i in 0..n {
-                        p.line(Line::new(
-                            format!("M{} J", i + 1),
-                            PlotPoints::from(series(&|s| s.j[i])),
-                        ));
-                    }
-                });
-            Plot::new("vaxial")
-                .height(height)
-                .include_y(-0.1)
-                .include_y(0.1)
-                .legend(Legend::default())
-                .link_axis(link, [true, false])
-                .show(&mut cols[2], |p| {
-                    for i in 0..n {
-                        p.line(Line::new(
-                            format!("M{} V axial m/s", i + 1),
-                            PlotPoints::from(series(&|s| s.v_axial_m_s[i])),
-                        ));
-                    }
-                });
+            plot(
+                &mut cols[0],
+                TimePlot::new("thrust", motors("thrust N"), 0.0, &|s, i| s.thrust_n[i]),
+            );
+            plot(
+                &mut cols[1],
+                TimePlot::new("j", motors("J"), 0.02, &|s, i| s.j[i]),
+            );
+            plot(
+                &mut cols[2],
+                TimePlot::new("vaxial", motors("V axial m/s"), 0.1, &|s, i| {
+                    s.v_axial_m_s[i]
+                }),
+            );
         });
     }
 
@@ -658,6 +671,59 @@ impl TiltlabApp {
             Ok(()) => self.live.notice = Some(format!("wrote {name}")),
             Err(e) => self.live.notice = Some(format!("{name}: {e}")),
         }
+    }
+}
+
+/// One live plot: a line per name, value `k` of each history sample against time.
+struct TimePlot<'a> {
+    id: &'static str,
+    names: Vec<String>,
+    /// The y range always includes +-this (0: just zero), so rounding noise is not magnified.
+    y_half_range: f64,
+    value: &'a dyn Fn(&live::Sample, usize) -> f64,
+}
+
+impl<'a> TimePlot<'a> {
+    fn new(
+        id: &'static str,
+        names: Vec<String>,
+        y_half_range: f64,
+        value: &'a dyn Fn(&live::Sample, usize) -> f64,
+    ) -> Self {
+        Self {
+            id,
+            names,
+            y_half_range,
+            value,
+        }
+    }
+
+    fn show(
+        self,
+        ui: &mut egui::Ui,
+        history: &std::collections::VecDeque<live::Sample>,
+        link: egui::Id,
+        height: f32,
+    ) {
+        // At most about 800 points a line: plenty for a plot a few hundred pixels wide.
+        let stride = history.len().div_ceil(800).max(1);
+        Plot::new(self.id)
+            .height(height)
+            .include_y(-self.y_half_range)
+            .include_y(self.y_half_range)
+            .legend(Legend::default())
+            .link_axis(link, [true, false])
+            .x_axis_label("t (s)")
+            .show(ui, |p| {
+                for (k, name) in self.names.iter().enumerate() {
+                    let points: Vec<[f64; 2]> = history
+                        .iter()
+                        .step_by(stride)
+                        .map(|s| [s.t_s, (self.value)(s, k)])
+                        .collect();
+                    p.line(Line::new(name.clone(), PlotPoints::from(points)));
+                }
+            });
     }
 }
 

@@ -148,47 +148,36 @@ fn toolchain() -> Result<Toolchain, String> {
 
 fn build_wasm(root: &Path) -> Result<PathBuf, String> {
     let tc = toolchain()?;
+    let build = [
+        "build",
+        "--lib",
+        "--target",
+        TARGET,
+        "--profile",
+        "web",
+        "--target-dir",
+        WASM_TARGET_DIR,
+        "--no-default-features",
+        "--features",
+        "viewer",
+    ];
     let mut cmd;
     match tc {
         Toolchain::Rustup => {
             cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-            cmd.args([
-                "build",
-                "--lib",
-                "--target",
-                TARGET,
-                "--profile",
-                "web",
-                "--target-dir",
-                WASM_TARGET_DIR,
-                "--no-default-features",
-                "--features",
-                "viewer",
-            ]);
+            cmd.args(build);
         }
         Toolchain::DebianBuildStd => {
             cmd = Command::new("/usr/bin/cargo");
             let path = std::env::var("PATH").unwrap_or_default();
-            cmd.args([
-                "build",
-                "--lib",
-                "--target",
-                TARGET,
-                "--profile",
-                "web",
-                "--target-dir",
-                WASM_TARGET_DIR,
-                "--no-default-features",
-                "--features",
-                "viewer",
-                "-Zbuild-std=std,panic_abort",
-            ])
-            .env("PATH", format!("/usr/bin:{path}"))
-            .env("RUSTC", "/usr/bin/rustc")
-            .env("RUSTC_BOOTSTRAP", "1")
-            .env("CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER", "wasm-ld")
-            .env_remove("RUSTUP_TOOLCHAIN")
-            .env_remove("RUSTC_WRAPPER");
+            cmd.args(build)
+                .arg("-Zbuild-std=std,panic_abort")
+                .env("PATH", format!("/usr/bin:{path}"))
+                .env("RUSTC", "/usr/bin/rustc")
+                .env("RUSTC_BOOTSTRAP", "1")
+                .env("CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER", "wasm-ld")
+                .env_remove("RUSTUP_TOOLCHAIN")
+                .env_remove("RUSTC_WRAPPER");
         }
     }
     cmd.current_dir(root).env_remove("CARGO_TARGET_DIR");
@@ -288,9 +277,8 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
     } else {
         eprintln!("xtask: no wasm-opt >= 110 found (`npm install binaryen@132` gives one); the module is not size-optimised");
     }
-    for f in ["index.html"] {
-        std::fs::copy(root.join(f), dist.join(f)).map_err(|e| format!("{f}: {e}"))?;
-    }
+    std::fs::copy(root.join("index.html"), dist.join("index.html"))
+        .map_err(|e| format!("index.html: {e}"))?;
     let web = root.join("web");
     if let Ok(entries) = std::fs::read_dir(&web) {
         for e in entries.flatten() {
