@@ -11,6 +11,15 @@ pub struct WebHandle {
     runner: eframe::WebRunner,
 }
 
+impl WebHandle {
+    /// The running app, or an error for JavaScript when it is not running (or has panicked).
+    fn app(&self) -> Result<core::cell::RefMut<'_, TiltlabApp>, JsValue> {
+        self.runner
+            .app_mut::<TiltlabApp>()
+            .ok_or_else(|| JsValue::from_str("the app is not running"))
+    }
+}
+
 #[wasm_bindgen]
 impl WebHandle {
     /// Installs the panic hook and logging; call once.
@@ -41,10 +50,7 @@ impl WebHandle {
     /// `window.tiltlab.getState()` as a JSON string.
     #[wasm_bindgen(js_name = getState)]
     pub fn get_state(&self) -> Result<String, JsValue> {
-        let app = self
-            .runner
-            .app_mut::<TiltlabApp>()
-            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        let app = self.app()?;
         Ok(app.state_json())
     }
 
@@ -52,10 +58,7 @@ impl WebHandle {
     /// a message naming the field when it is refused (nothing is changed then).
     #[wasm_bindgen(js_name = setConfig)]
     pub fn set_config(&self, json: &str) -> Result<(), JsValue> {
-        let mut app = self
-            .runner
-            .app_mut::<TiltlabApp>()
-            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        let mut app = self.app()?;
         app.live
             .apply_patch_json(json)
             .map_err(|e| JsValue::from_str(&e))
@@ -64,10 +67,7 @@ impl WebHandle {
     /// `window.tiltlab.frameStats()` as a JSON string.
     #[wasm_bindgen(js_name = frameStats)]
     pub fn frame_stats(&self) -> Result<String, JsValue> {
-        let app = self
-            .runner
-            .app_mut::<TiltlabApp>()
-            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        let app = self.app()?;
         let s = app.frame_stats();
         Ok(serde_json::json!({ "frames": s.frames, "median_ms": s.median_ms, "p95_ms": s.p95_ms, "max_ms": s.max_ms, "frames_drawn": app.frames }).to_string())
     }
@@ -82,10 +82,7 @@ impl WebHandle {
                     "manoeuvre: unknown `{name}` (yaw, pitch, roll, disturbance)"
                 ))
             })?;
-        let mut app = self
-            .runner
-            .app_mut::<TiltlabApp>()
-            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        let mut app = self.app()?;
         app.live.start_manoeuvre(e);
         Ok(())
     }
@@ -93,10 +90,7 @@ impl WebHandle {
     /// The scenario TOML of the current configuration.
     #[wasm_bindgen(js_name = scenarioToml)]
     pub fn scenario_toml(&self) -> Result<String, JsValue> {
-        let app = self
-            .runner
-            .app_mut::<TiltlabApp>()
-            .ok_or_else(|| JsValue::from_str("the app is not running"))?;
+        let app = self.app()?;
         app.live.scenario_toml().map_err(|e| JsValue::from_str(&e))
     }
 
