@@ -15,10 +15,9 @@ pub fn matrix(vehicle: &Vehicle, rpm: &[f64]) -> DMatrix<f64> {
     let n = vehicle.motors.len();
     let mut a = DMatrix::zeros(6, n);
     for (i, m) in vehicle.motors.iter().enumerate() {
-        let c = m
+        let k = m
             .propeller
-            .static_coefficients(rpm.get(i).copied().unwrap_or(0.0));
-        let k = c.cp * m.propeller.diameter_m / (std::f64::consts::TAU * c.ct);
+            .torque_to_thrust_m(rpm.get(i).copied().unwrap_or(0.0));
         let d = m.thrust_dir_body();
         let moment = m.position_body_m.cross(d) - m.spin.sign() * k * d;
         for r in 0..3 {
@@ -62,11 +61,8 @@ pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f
     let svd = c.clone().svd(true, true);
     let tol = 1e-9 * svd.singular_values.max().max(1e-300);
     let rank = svd.rank(tol);
-    let thrust = |m: &crate::physics::vehicle::Motor, rpm: f64| {
-        let ct = m.propeller.static_coefficients(rpm).ct;
-        let n_rev = rpm / 60.0;
-        ct * rho_kg_m3 * n_rev * n_rev * m.propeller.diameter_m.powi(4)
-    };
+    let thrust =
+        |m: &crate::physics::vehicle::Motor, rpm: f64| m.propeller.static_thrust_n(rho_kg_m3, rpm);
     let f_trim: Vec<f64> = vehicle
         .motors
         .iter()

@@ -467,6 +467,18 @@ impl Propeller {
         self.coefficients(0.0, rpm)
     }
 
+    /// Static (J = 0) thrust at `rpm`, N: `CT rho n^2 D^4` (eq. 8).
+    pub fn static_thrust_n(&self, rho_kg_m3: f64, rpm: f64) -> f64 {
+        let n = rpm / 60.0;
+        self.static_coefficients(rpm).ct * rho_kg_m3 * n * n * self.diameter_m.powi(4)
+    }
+
+    /// Static torque-to-thrust ratio at `rpm`, m: `T_q = CP D / (2 pi CT)` (eq. 17).
+    pub fn torque_to_thrust_m(&self, rpm: f64) -> f64 {
+        let c = self.static_coefficients(rpm);
+        c.cp * self.diameter_m / (std::f64::consts::TAU * c.ct)
+    }
+
     /// The rpm range where the data is valid; `None` for constant coefficients.
     pub fn rpm_range(&self) -> Option<(f64, f64)> {
         match &self.kind {

@@ -34,10 +34,9 @@ pub fn rotors(vehicle: &Vehicle, rpm: &[f64]) -> Vec<Px4Rotor> {
         .iter()
         .enumerate()
         .map(|(i, m)| {
-            let c = m
+            let tq = m
                 .propeller
-                .static_coefficients(rpm.get(i).copied().unwrap_or(5000.0));
-            let tq = c.cp * m.propeller.diameter_m / (std::f64::consts::TAU * c.ct);
+                .torque_to_thrust_m(rpm.get(i).copied().unwrap_or(5000.0));
             Px4Rotor {
                 position_m: m.position_body_m,
                 axis: m.thrust_dir_body(),
