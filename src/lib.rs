@@ -5,6 +5,8 @@
 
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it is also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Loops over several per-motor arrays at once read clearer indexed.
+#![allow(clippy::needless_range_loop)]
 
 pub mod physics;
 pub mod sweep;

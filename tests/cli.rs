@@ -215,3 +215,99 @@ fn sweep_json_has_the_documented_keys() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--tilt-deg"));
 }
+
+#[test]
+fn replay_json_reports_zero_divergence_for_the_shipped_exact_log() {
+    let svg = tmp("replay.svg");
+    let csv = tmp("replay.csv");
+    let out = bin()
+        .args([
+            "replay",
+            "assets/validation/log_exact.csv",
+            "--scenario",
+            "assets/validation/vtail.toml",
+            "--calibration",
+            "assets/validation/bench.csv",
+            "--json",
+            "--svg",
+        ])
+        .arg(&svg)
+        .arg("--csv")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in [
+        "max_divergence_roll_rad",
+        "max_divergence_pitch_rad",
+        "max_divergence_yaw_rad",
+    ] {
+        assert!(v[k].as_f64().unwrap() < 1e-9, "{k}: {v}");
+    }
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("measured"));
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(rows.lines().count(), 602, "header + 601 rows");
+    // The mismatched log with the paper-style corrections given on the command line.
+    let out = bin()
+        .args([
+            "replay",
+            "assets/validation/log_mismatch.csv",
+            "--scenario",
+            "assets/validation/vtail.toml",
+            "--calibration",
+            "assets/validation/bench.csv",
+            "--motor-rpm-scale",
+            "1,1.045,1,1",
+            "--arm-delta-mm",
+            "3,3,3,3",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["max_divergence_roll_rad"].as_f64().unwrap() < 1e-9, "{v}");
+    // A bad option value names the option.
+    let out = bin()
+        .args([
+            "replay",
+            "assets/validation/log_exact.csv",
+            "--scenario",
+            "assets/validation/vtail.toml",
+            "--calibration",
+            "assets/validation/bench.csv",
+            "--motor-rpm-scale",
+            "1,2",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--motor-rpm-scale: needs one value per motor (4), got 2"),
+        "{err}"
+    );
+}
+
+#[test]
+fn longrun_under_the_controller_completes_every_preset() {
+    let out = bin()
+        .args(["longrun", "--controller", "--hours", "0.01", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for r in v.as_array().unwrap() {
+        assert!(r["stopped"].is_null(), "{r}");
+        assert_eq!(r["controlled"], true);
+        assert!(r["max_lean_rad"].as_f64().unwrap() < 0.02, "{r}");
+    }
+}

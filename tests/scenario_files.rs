@@ -183,3 +183,78 @@ fn printed_scenarios_read_back_identically() {
     assert_eq!(back.vehicle, sc.vehicle);
     assert_eq!(back.run, sc.run);
 }
+
+const CONTROLLED: &str = include_str!("../scenarios/vtail_controlled.toml");
+
+#[test]
+fn the_controlled_vtail_example_flies_its_setpoints() {
+    let sc = parse(CONTROLLED).unwrap();
+    assert_eq!(
+        sc.controller,
+        Some(Default::default()),
+        "the file lists the defaults"
+    );
+    let (records, outcome) = sc.run_collect(10).unwrap();
+    assert!(outcome.stopped.is_none());
+    let at = |t: f64| {
+        records
+            .iter()
+            .find(|r| (r.t_s - t).abs() < 1e-9)
+            .unwrap()
+            .state
+    };
+    // Rolled to 15 deg at the end of its 1 s roll setpoint, level again by 3 s.
+    assert!((at(2.0).euler_rad().x - 15f64.to_radians()).abs() < 1f64.to_radians());
+    assert!(at(3.0).euler_rad().x.abs() < 0.5f64.to_radians());
+    // 45 deg/s for 2 s: a 90 deg turn (the heading runs ahead by at most 20 deg, then catches up).
+    let turn = (at(5.5).euler_rad().z - at(3.0).euler_rad().z).to_degrees();
+    assert!((turn - 90.0).abs() < 3.0, "turn {turn}");
+    // 1 m/s for 2 s: about 2 m up (NED z falls).
+    let climb = at(5.5).position_nav_m.z - records.last().unwrap().state.position_nav_m.z;
+    assert!((climb - 2.0).abs() < 0.2, "climb {climb}");
+    // Printed and read back, the controller and setpoints survive.
+    let back = parse(&sc.to_file().to_toml()).unwrap();
+    assert_eq!(back.controller, sc.controller);
+    assert_eq!(back.run, sc.run);
+}
+
+#[test]
+fn controller_keys_are_checked_by_name() {
+    let sub = |from: &str, to: &str| {
+        assert!(CONTROLLED.contains(from), "{from}");
+        CONTROLLED.replacen(from, to, 1)
+    };
+    rejected(
+        &sub(
+            "rate_p_per_s = [25.0, 25.0, 12.0]",
+            "rate_p_per_s = [25.0, -1.0, 12.0]",
+        ),
+        "controller.rate_p_per_s[1]",
+    );
+    rejected(
+        &sub("rate_p_per_s = [25.0, 25.0, 12.0]", "rate_p = 1.0"),
+        "controller",
+    );
+    rejected(
+        &sub("mode = \"attitude\"", "mode = \"acro\""),
+        "controller.mode",
+    );
+    rejected(
+        &sub("max_tilt_deg = 30.0", "max_tilt_deg = 95.0"),
+        "controller.max_tilt_deg",
+    );
+    rejected(
+        &sub("roll_deg = 15.0", "roll_deg = nan"),
+        "run.setpoints[0].roll_deg",
+    );
+    rejected(
+        &sub("roll_deg = 15.0", "roll_deg = 1e308"),
+        "run.setpoints[0].roll_deg",
+    );
+    // Setpoints without a controller mean nothing: refused, not ignored.
+    let open = CONTROLLED.replacen("[controller]", "[ignored]", 1);
+    let start = open.find("[ignored]").unwrap();
+    let end = open.find("[run]").unwrap();
+    let open = format!("{}{}", &open[..start], &open[end..]);
+    rejected(&open, "run.setpoints");
+}

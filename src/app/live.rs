@@ -335,12 +335,14 @@ impl LiveSim {
             vehicle: self.sim.vehicle().clone(),
             environment: *self.sim.environment(),
             initial: State::default(),
+            controller: None,
             run: RunSpec {
                 duration_s: 10.0,
                 dt_s: DT_S,
                 base_rpm: crate::physics::scenario::BaseRpm::Values(self.config.rpm_commands()),
                 steps: vec![],
                 disturbances: vec![],
+                setpoints: vec![],
             },
         };
         let text = sc.to_file().to_toml();

@@ -16,6 +16,7 @@ macro_rules! outln {
 mod bench;
 mod csv_out;
 mod paper;
+mod replay;
 
 use std::path::PathBuf;
 
@@ -78,6 +79,9 @@ enum Command {
     Longrun {
         #[arg(long, default_value_t = 1.0)]
         hours: f64,
+        /// Fly under the stabilising controller (level attitude, height held).
+        #[arg(long)]
+        controller: bool,
         #[arg(long)]
         json: bool,
     },
@@ -94,6 +98,39 @@ enum Command {
         max_rpm: f64,
         #[arg(long)]
         json: bool,
+    },
+    /// Replay a flight log through a scenario's vehicle and compare the attitude (paper Section III).
+    Replay {
+        /// Flight-log CSV: t_s, rpm_i | throttle_i_pct | pwm_i_us per motor, optional roll_rad, pitch_rad, yaw_rad.
+        log: PathBuf,
+        /// Scenario TOML giving the vehicle, environment and dt (its run inputs are not used).
+        #[arg(long)]
+        scenario: PathBuf,
+        /// Bench CSV (throttle_pct,thrust_n) turning throttle or PWM into thrust and rpm.
+        #[arg(long)]
+        calibration: Option<PathBuf>,
+        /// Factor on every motor's speed (the paper used 0.70).
+        #[arg(long, default_value_t = 1.0)]
+        rpm_scale: f64,
+        /// Per-motor speed factors, comma-separated (the paper: 1,1.045,1,1).
+        #[arg(long)]
+        motor_rpm_scale: Option<String>,
+        /// Per-motor change of arm length, mm, comma-separated.
+        #[arg(long)]
+        arm_delta_mm: Option<String>,
+        /// Write simulated and measured angles per log row to this CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Draw simulated against measured angles into this SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write the shipped validation example (scenario, bench table, two logs), generated from the model.
+    ReplayExample {
+        #[arg(long, default_value = "assets/validation")]
+        out_dir: PathBuf,
     },
     /// PX4 control-allocation geometry (CA_ROTOR* parameters).
     Px4 {
@@ -132,6 +169,59 @@ enum PropellerCommand {
 
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
+        Command::Replay {
+            log,
+            scenario,
+            calibration,
+            rpm_scale,
+            motor_rpm_scale,
+            arm_delta_mm,
+            csv,
+            svg,
+            json,
+        } => {
+            let (s, _) = replay::run(replay::Args {
+                log,
+                scenario,
+                calibration,
+                rpm_scale,
+                motor_rpm_scale,
+                arm_delta_mm,
+                csv,
+                svg,
+            })?;
+            if json {
+                outln!("{}", serde_json::to_string(&s).map_err(|e| e.to_string())?);
+            } else {
+                let show = |v: Option<f64>, at: Option<f64>| match (v, at) {
+                    (Some(v), Some(t)) => format!("{v:.6} rad at t = {t:.3} s"),
+                    _ => "not logged".to_owned(),
+                };
+                outln!("replayed {} rows over {:.3} s", s.rows, s.duration_s);
+                outln!(
+                    "max divergence roll : {}",
+                    show(s.max_divergence_roll_rad, s.at_roll_s)
+                );
+                outln!(
+                    "max divergence pitch: {}",
+                    show(s.max_divergence_pitch_rad, s.at_pitch_s)
+                );
+                outln!(
+                    "max divergence yaw  : {}",
+                    show(s.max_divergence_yaw_rad, s.at_yaw_s)
+                );
+                if let Some(stop) = &s.stopped {
+                    outln!("the simulation stopped early: {stop}");
+                }
+            }
+            Ok(())
+        }
+        Command::ReplayExample { out_dir } => {
+            for p in replay::example(&out_dir)? {
+                outln!("wrote {}", p.display());
+            }
+            Ok(())
+        }
         Command::Run {
             scenario,
             csv,
@@ -169,12 +259,16 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Paper { out, json } => paper::run(&out, json),
-        Command::Longrun { hours, json } => {
+        Command::Longrun {
+            hours,
+            controller,
+            json,
+        } => {
             if !(hours.is_finite() && hours > 0.0 && hours <= 100.0) {
                 return Err(format!("--hours: must be within (0, 100], got {hours}"));
             }
             let runs: Vec<_> = tiltlab::sweep::parallel_map(3, 0, |i| {
-                tiltlab::physics::bench::long_run(Preset::ALL[i], hours * 3600.0)
+                tiltlab::physics::bench::long_run(Preset::ALL[i], hours * 3600.0, controller)
             });
             if json {
                 outln!(
@@ -185,11 +279,13 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 for r in &runs {
                     let end = r.stopped.as_deref().unwrap_or("completed");
                     outln!(
-                        "{:<9} {:>10.1} s of {:>8.0} s, non-finite state seen: {}  ({end})",
+                        "{:<9} {:>10.1} s of {:>8.0} s, non-finite state seen: {}, max lean {:.2e} rad, max drift {:.3} m  ({end})",
                         r.preset,
                         r.simulated_s,
                         r.requested_s,
-                        r.non_finite_seen
+                        r.non_finite_seen,
+                        r.max_lean_rad,
+                        r.max_drift_m
                     );
                 }
             }

@@ -143,11 +143,11 @@ fn write_csv(path: &Path, r: &PaperRun) -> Result<(), String> {
     std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-type Series<'a> = (String, Vec<(f64, f64)>, RGBColor);
+pub(super) type Series<'a> = (String, Vec<(f64, f64)>, RGBColor);
 /// (file name, title, panels of (caption, series)).
 type Figure<'a> = (&'a str, &'a str, Vec<(String, Vec<Series<'a>>)>);
 
-const COLOURS: [RGBColor; 4] = [
+pub(super) const COLOURS: [RGBColor; 4] = [
     RGBColor(214, 39, 40),
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),
@@ -181,7 +181,11 @@ fn airspeed_series(records: &[StepRecord]) -> Vec<Series<'static>> {
 }
 
 /// Draws stacked panels of line series into one SVG.
-fn draw(path: &Path, title: &str, panels: &[(String, Vec<Series>)]) -> Result<(), String> {
+pub(super) fn draw(
+    path: &Path,
+    title: &str,
+    panels: &[(String, Vec<Series>)],
+) -> Result<(), String> {
     let err = |e: String| format!("{}: {e}", path.display());
     let height = 40 + 260 * panels.len() as u32;
     let root = SVGBackend::new(path, (900, height)).into_drawing_area();

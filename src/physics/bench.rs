@@ -50,10 +50,12 @@ pub fn steps_per_second(min_steps: u64, clock_s: &dyn Fn() -> f64) -> f64 {
     }
 }
 
-/// The outcome of a long uncontrolled run from trim.
+/// The outcome of a long run from trim, uncontrolled or under the controller.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct LongRun {
     pub preset: &'static str,
+    /// Whether the stabilising controller held the attitude (level, heading kept).
+    pub controlled: bool,
     pub requested_s: f64,
     /// Simulated time reached, s.
     pub simulated_s: f64,
@@ -62,20 +64,34 @@ pub struct LongRun {
     pub stopped: Option<String>,
     /// Whether any recorded state was non-finite (must never be true).
     pub non_finite_seen: bool,
+    /// Largest |roll| or |pitch| seen, rad.
+    pub max_lean_rad: f64,
+    /// Largest distance from the start point, m.
+    pub max_drift_m: f64,
     pub steps: u64,
 }
 
-/// Flies `preset` (APC table) from trim for `duration_s` at dt = 1 ms with no
-/// input, checking every state; ends at the divergence guard if it trips.
-pub fn long_run(preset: Preset, duration_s: f64) -> LongRun {
+/// The body rate a long run starts with, rad/s: a small upset so that the
+/// controlled runs have something to hold against.
+pub const LONG_RUN_INITIAL_RATE_RAD_S: [f64; 3] = [0.05, -0.03, 0.02];
+
+/// Flies `preset` (APC table) from trim for `duration_s` at dt = 1 ms,
+/// checking every state; ends at the divergence guard if it trips.
+/// Uncontrolled, the motors hold their trim speeds; `controlled`, the
+/// stabilising controller (default gains) holds level attitude and height
+/// after the start upset [`LONG_RUN_INITIAL_RATE_RAD_S`].
+pub fn long_run(preset: Preset, duration_s: f64, controlled: bool) -> LongRun {
     let env = Environment::default();
     let vehicle = preset.apc_vehicle();
     let mut out = LongRun {
         preset: preset.key(),
+        controlled,
         requested_s: duration_s,
         simulated_s: 0.0,
         stopped: None,
         non_finite_seen: false,
+        max_lean_rad: 0.0,
+        max_drift_m: 0.0,
         steps: 0,
     };
     let t = match trim(&vehicle, &env) {
@@ -85,16 +101,46 @@ pub fn long_run(preset: Preset, duration_s: f64) -> LongRun {
             return out;
         }
     };
+    let mut controller = None;
+    if controlled {
+        match crate::physics::control::Controller::new(&vehicle, &env, Default::default()) {
+            Ok(c) => controller = Some(c),
+            Err(e) => {
+                out.stopped = Some(e.to_string());
+                return out;
+            }
+        }
+    }
     let Ok(mut sim) = Simulator::new(vehicle, env, 0.001) else {
         return out;
     };
-    sim.reset(State::default(), &t.rpm);
-    let inputs = Inputs {
+    let initial = State {
+        rate_body_rad_s: glam::DVec3::from_array(LONG_RUN_INITIAL_RATE_RAD_S),
+        ..State::default()
+    };
+    sim.reset(
+        if controlled {
+            initial
+        } else {
+            State::default()
+        },
+        &t.rpm,
+    );
+    if let Some(c) = &mut controller {
+        c.reset(sim.state());
+    }
+    let mut inputs = Inputs {
         rpm: t.rpm,
         ..Default::default()
     };
+    let setpoint = crate::physics::control::Setpoint::default();
     let n = (duration_s / 0.001).round() as u64;
     for _ in 0..n {
+        if let Some(c) = &mut controller {
+            inputs
+                .rpm
+                .copy_from_slice(c.update(sim.state(), &setpoint, 0.001));
+        }
         let r = sim.step(&inputs);
         if !sim.state().is_finite() {
             // The guard stops the run on this step; it is never drawn or written.
@@ -104,6 +150,10 @@ pub fn long_run(preset: Preset, duration_s: f64) -> LongRun {
             out.stopped = Some(e.to_string());
             break;
         }
+        let s = sim.state();
+        let e = s.euler_rad();
+        out.max_lean_rad = out.max_lean_rad.max(e.x.abs()).max(e.y.abs());
+        out.max_drift_m = out.max_drift_m.max(s.position_nav_m.length());
         out.steps += 1;
     }
     out.simulated_s = out.steps as f64 * 0.001;

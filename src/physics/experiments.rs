@@ -137,12 +137,14 @@ pub fn scenario(preset: Preset, experiment: Experiment, propeller: &Propeller) -
         vehicle,
         environment: Environment::default(),
         initial: State::default(),
+        controller: None,
         run: RunSpec {
             duration_s: experiment.duration_s(),
             dt_s: 0.001,
             base_rpm: BaseRpm::Trim,
             steps,
             disturbances,
+            setpoints: vec![],
         },
     }
 }

@@ -9,6 +9,7 @@
 //! of gravity. Attitude is the unit quaternion `nav_from_body`.
 
 pub mod bench;
+pub mod control;
 pub mod dynamics;
 pub mod effectiveness;
 pub mod error;
@@ -17,6 +18,7 @@ pub mod per3;
 pub mod presets;
 pub mod propeller;
 pub mod px4;
+pub mod replay;
 pub mod scenario;
 pub mod sim;
 pub mod trim;

@@ -8,6 +8,7 @@ use std::path::Path;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::physics::control::{Controller, Gains, Setpoint};
 use crate::physics::dynamics::{quat_from_euler, State};
 use crate::physics::error::{finite, ModelError};
 use crate::physics::per3::parse_per3;
@@ -37,6 +38,9 @@ pub struct ScenarioFile {
     pub options: OptionsFile,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial: Option<InitialFile>,
+    /// The stabilising controller's gains; present = the run flies under it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<Gains>,
     pub run: RunFile,
 }
 
@@ -162,6 +166,28 @@ pub struct RunFile {
     pub steps: Vec<StepFile>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub disturbances: Vec<DisturbanceFile>,
+    /// Controller setpoints (only with a `[controller]` table); overlapping ones add.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub setpoints: Vec<SetpointFile>,
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SetpointFile {
+    pub start_s: f64,
+    pub duration_s: f64,
+    #[serde(default)]
+    pub roll_deg: f64,
+    #[serde(default)]
+    pub pitch_deg: f64,
+    #[serde(default)]
+    pub roll_rate_deg_s: f64,
+    #[serde(default)]
+    pub pitch_rate_deg_s: f64,
+    #[serde(default)]
+    pub yaw_rate_deg_s: f64,
+    #[serde(default)]
+    pub climb_m_s: f64,
 }
 
 fn default_dt() -> f64 {
@@ -234,6 +260,7 @@ pub struct RunSpec {
     pub base_rpm: BaseRpm,
     pub steps: Vec<Pulse<Vec<f64>>>,
     pub disturbances: Vec<Pulse<Disturbance>>,
+    pub setpoints: Vec<Pulse<Setpoint>>,
 }
 
 impl RunSpec {
@@ -242,10 +269,8 @@ impl RunSpec {
         (self.duration_s / self.dt_s).round() as u64
     }
 
-    /// The inputs of step `k` over base speeds `base_rpm`.
-    pub fn inputs_at(&self, k: u64, base_rpm: &[f64], inputs: &mut Inputs) {
-        inputs.rpm.clear();
-        inputs.rpm.extend_from_slice(base_rpm);
+    /// Adds the rpm steps active on step `k` to `inputs.rpm`.
+    fn add_steps(&self, k: u64, inputs: &mut Inputs) {
         for s in &self.steps {
             if s.active(k, self.dt_s) {
                 for (r, d) in inputs.rpm.iter_mut().zip(&s.value) {
@@ -253,6 +278,30 @@ impl RunSpec {
                 }
             }
         }
+    }
+
+    /// The controller setpoint of step `k`: the sum of the active setpoints.
+    pub fn setpoint_at(&self, k: u64) -> Setpoint {
+        let mut sp = Setpoint::default();
+        for p in &self.setpoints {
+            if p.active(k, self.dt_s) {
+                let v = &p.value;
+                sp.roll_rad += v.roll_rad;
+                sp.pitch_rad += v.pitch_rad;
+                sp.roll_rate_rad_s += v.roll_rate_rad_s;
+                sp.pitch_rate_rad_s += v.pitch_rate_rad_s;
+                sp.yaw_rate_rad_s += v.yaw_rate_rad_s;
+                sp.climb_m_s += v.climb_m_s;
+            }
+        }
+        sp
+    }
+
+    /// The inputs of step `k` over base speeds `base_rpm`.
+    pub fn inputs_at(&self, k: u64, base_rpm: &[f64], inputs: &mut Inputs) {
+        inputs.rpm.clear();
+        inputs.rpm.extend_from_slice(base_rpm);
+        self.add_steps(k, inputs);
         inputs.force_dist_body_n = DVec3::ZERO;
         inputs.torque_dist_body_n_m = DVec3::ZERO;
         for d in &self.disturbances {
@@ -271,6 +320,8 @@ pub struct Scenario {
     pub vehicle: Vehicle,
     pub environment: Environment,
     pub initial: State,
+    /// Flies under the stabilising controller with these gains when set.
+    pub controller: Option<Gains>,
     pub run: RunSpec,
 }
 
@@ -500,11 +551,20 @@ impl ScenarioFile {
             }
         };
         let run = self.run_spec(vehicle.motors.len())?;
+        if let Some(g) = &self.controller {
+            g.validate("controller")?;
+        } else if !run.setpoints.is_empty() {
+            return Err(invalid(
+                "run.setpoints",
+                "setpoints need a [controller] table (the run is open loop without one)",
+            ));
+        }
         Ok(Scenario {
             name: self.name.clone().unwrap_or_else(|| "scenario".into()),
             vehicle,
             environment,
             initial,
+            controller: self.controller.clone(),
             run,
         })
     }
@@ -598,12 +658,45 @@ impl ScenarioFile {
                 },
             });
         }
+        let mut setpoints = Vec::new();
+        for (i, p) in r.setpoints.iter().enumerate() {
+            let f = format!("run.setpoints[{i}]");
+            non_negative(&format!("{f}.start_s"), p.start_s)?;
+            non_negative(&format!("{f}.duration_s"), p.duration_s)?;
+            for (k, v) in [
+                ("roll_deg", p.roll_deg),
+                ("pitch_deg", p.pitch_deg),
+                ("roll_rate_deg_s", p.roll_rate_deg_s),
+                ("pitch_rate_deg_s", p.pitch_rate_deg_s),
+                ("yaw_rate_deg_s", p.yaw_rate_deg_s),
+                ("climb_m_s", p.climb_m_s),
+            ] {
+                let field = format!("{f}.{k}");
+                finite(&field, v)?;
+                if v.abs() > 1.0e4 {
+                    return Err(invalid(field, format!("must be within +-1e4, got {v}")));
+                }
+            }
+            setpoints.push(Pulse {
+                start_s: p.start_s,
+                duration_s: p.duration_s,
+                value: Setpoint {
+                    roll_rad: p.roll_deg.to_radians(),
+                    pitch_rad: p.pitch_deg.to_radians(),
+                    roll_rate_rad_s: p.roll_rate_deg_s.to_radians(),
+                    pitch_rate_rad_s: p.pitch_rate_deg_s.to_radians(),
+                    yaw_rate_rad_s: p.yaw_rate_deg_s.to_radians(),
+                    climb_m_s: p.climb_m_s,
+                },
+            });
+        }
         Ok(RunSpec {
             duration_s: r.duration_s,
             dt_s: r.dt_s,
             base_rpm,
             steps: steps_out,
             disturbances: dist,
+            setpoints,
         })
     }
 }
@@ -683,6 +776,7 @@ impl Scenario {
                 drag_quadratic_n_per_m2_s2: o.drag_quadratic_n_per_m2_s2,
             },
             initial,
+            controller: self.controller.clone(),
             run: RunFile {
                 duration_s: self.run.duration_s,
                 dt_s: self.run.dt_s,
@@ -711,6 +805,21 @@ impl Scenario {
                         force_body_n: d.value.force_body_n.to_array(),
                     })
                     .collect(),
+                setpoints: self
+                    .run
+                    .setpoints
+                    .iter()
+                    .map(|p| SetpointFile {
+                        start_s: p.start_s,
+                        duration_s: p.duration_s,
+                        roll_deg: p.value.roll_rad.to_degrees(),
+                        pitch_deg: p.value.pitch_rad.to_degrees(),
+                        roll_rate_deg_s: p.value.roll_rate_rad_s.to_degrees(),
+                        pitch_rate_deg_s: p.value.pitch_rate_rad_s.to_degrees(),
+                        yaw_rate_deg_s: p.value.yaw_rate_rad_s.to_degrees(),
+                        climb_m_s: p.value.climb_m_s,
+                    })
+                    .collect(),
             },
         }
     }
@@ -734,6 +843,17 @@ impl Scenario {
         let every = every.max(1);
         let base = self.base_rpm()?;
         let mut sim = Simulator::new(self.vehicle.clone(), self.environment, self.run.dt_s)?;
+        let mut controller = match &self.controller {
+            Some(g) => Some(Controller::new(
+                &self.vehicle,
+                &self.environment,
+                g.clone(),
+            )?),
+            None => None,
+        };
+        if let Some(c) = &mut controller {
+            c.reset(&self.initial);
+        }
         sim.reset(self.initial, &base);
         let n_steps = self.run.step_count();
         let mut inputs = Inputs::default();
@@ -745,7 +865,13 @@ impl Scenario {
         let mut written = 0;
         let mut stopped = None;
         for k in 0..=n_steps {
-            self.run.inputs_at(k, &base, &mut inputs);
+            match &mut controller {
+                None => self.run.inputs_at(k, &base, &mut inputs),
+                Some(c) => {
+                    let rpm = c.update(sim.state(), &self.run.setpoint_at(k), self.run.dt_s);
+                    self.run.inputs_at(k, rpm, &mut inputs);
+                }
+            }
             let before = *sim.state();
             if k < n_steps {
                 if let Err(e) = sim.step(&inputs) {

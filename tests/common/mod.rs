@@ -32,12 +32,14 @@ pub fn scenario(
         vehicle,
         environment: env,
         initial: State::default(),
+        controller: None,
         run: RunSpec {
             duration_s,
             dt_s,
             base_rpm: base,
             steps: vec![],
             disturbances: vec![],
+            setpoints: vec![],
         },
     }
 }

@@ -1,0 +1,876 @@
+//! The paper's validation workflow (Section III): a bench calibration, a
+//! flight log, and the log's motor commands replayed through the simulator
+//! to compare its attitude with the logged one.
+//!
+//! **Bench calibration CSV** (`--calibration`): `#` lines are comments; the
+//! header is `throttle_pct,thrust_n` (or `throttle_pct,thrust_g` for a scale
+//! that reads grams), then one row per bench point with throttle strictly
+//! increasing within 0..=100 % and thrust not negative. Between points the
+//! thrust is interpolated linearly (below the first point, linearly to 0 N at
+//! 0 %; above the last, held). Thrust becomes motor speed through the
+//! propeller's static CT: `rpm = 60 sqrt(F / (CT rho D^4))` (the paper's
+//! "PWM -> thrust measured on a bench, thrust -> rpm through the propeller data").
+//!
+//! **Flight log CSV**: `#` comments, a header, then rows. Columns: `t_s`
+//! (strictly increasing, s); per motor i = 1..N one of `rpm_i`,
+//! `throttle_i_pct` (0..100) or `pwm_i_us` (1000..2000 us, taken as
+//! `throttle = (pwm - 1000) / 10` %), all motors the same kind; optional
+//! measured `roll_rad`, `pitch_rad`, `yaw_rad` (Z-Y-X Euler angles, as in the
+//! simulator). Throttle and PWM need a calibration. Each row's command is
+//! held until the next row (zero-order hold, as the logger sampled it).
+//!
+//! **Corrections** (the paper's tuning): a global rpm scale (the paper used
+//! 0.70), a per-motor rpm scale (its motor 2 ran 4.5 % fast) and a per-motor
+//! change of arm length in the x-y plane, m.
+//!
+//! The replay starts from the scenario's initial state, with the logged
+//! angles of the first row where given, and reports the largest
+//! `|simulated - measured|` per angle over the logged rows (yaw wrapped to
+//! +-pi), as in the paper's Fig. 3.
+
+use glam::DVec3;
+
+use crate::physics::dynamics::{euler_from_quat, quat_from_euler, State};
+use crate::physics::error::ModelError;
+use crate::physics::scenario::Scenario;
+use crate::physics::sim::{Inputs, Simulator};
+use crate::physics::trim::rpm_for_static_thrust;
+use crate::physics::vehicle::Vehicle;
+
+/// The most rows a log or bench table may have.
+pub const MAX_ROWS: usize = 10_000_000;
+
+fn data_err(source: &str, line: usize, message: impl Into<String>) -> ModelError {
+    ModelError::PropellerData {
+        source_name: source.to_owned(),
+        line,
+        message: message.into(),
+    }
+}
+
+/// Non-comment, non-blank lines with their 1-based line numbers.
+fn lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
+}
+
+fn number(source: &str, line: usize, column: &str, cell: &str) -> Result<f64, ModelError> {
+    let v: f64 = cell.trim().parse().map_err(|_| {
+        data_err(
+            source,
+            line,
+            format!("column `{column}`: `{}` is not a number", short(cell)),
+        )
+    })?;
+    if !v.is_finite() {
+        return Err(data_err(
+            source,
+            line,
+            format!("column `{column}`: must be finite, got {v}"),
+        ));
+    }
+    Ok(v)
+}
+
+/// A number that reads back bit for bit, short where it can be (`1e-20`, not 22 zeros).
+fn num(v: f64) -> String {
+    if v != 0.0 && v.abs() < 1e-4 {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+fn short(s: &str) -> String {
+    let s = s.trim();
+    if s.chars().count() > 40 {
+        format!("{}...", s.chars().take(40).collect::<String>())
+    } else {
+        s.to_owned()
+    }
+}
+
+// ------------------------------------------------------------ calibration
+
+/// A bench table: throttle against measured thrust.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Calibration {
+    /// (throttle %, thrust N), throttle strictly increasing.
+    pub points: Vec<(f64, f64)>,
+}
+
+impl Calibration {
+    /// Parses a bench CSV (see the module docs); errors name the line and column.
+    pub fn from_csv(text: &str, source: &str) -> Result<Self, ModelError> {
+        let mut rows = lines(text);
+        let Some((hl, header)) = rows.next() else {
+            return Err(data_err(
+                source,
+                0,
+                "empty: expected a header `throttle_pct,thrust_n`",
+            ));
+        };
+        let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+        let grams = match cols.as_slice() {
+            ["throttle_pct", "thrust_n"] => false,
+            ["throttle_pct", "thrust_g"] => true,
+            _ => return Err(data_err(
+                source,
+                hl,
+                format!(
+                    "header must be `throttle_pct,thrust_n` or `throttle_pct,thrust_g`, got `{}`",
+                    short(header)
+                ),
+            )),
+        };
+        let thrust_col = if grams { "thrust_g" } else { "thrust_n" };
+        let mut points: Vec<(f64, f64)> = Vec::new();
+        for (ln, l) in rows {
+            let cells: Vec<&str> = l.split(',').collect();
+            if cells.len() != 2 {
+                return Err(data_err(
+                    source,
+                    ln,
+                    format!("expected 2 columns, got {}", cells.len()),
+                ));
+            }
+            let throttle = number(source, ln, "throttle_pct", cells[0])?;
+            let thrust = number(source, ln, thrust_col, cells[1])?;
+            if !(0.0..=100.0).contains(&throttle) {
+                return Err(data_err(
+                    source,
+                    ln,
+                    format!("column `throttle_pct`: must be within 0..=100, got {throttle}"),
+                ));
+            }
+            if let Some((prev, _)) = points.last() {
+                if throttle <= *prev {
+                    return Err(data_err(
+                        source,
+                        ln,
+                        format!("column `throttle_pct`: must increase, {throttle} after {prev}"),
+                    ));
+                }
+            }
+            if thrust < 0.0 {
+                return Err(data_err(
+                    source,
+                    ln,
+                    format!("column `{thrust_col}`: must not be negative, got {thrust}"),
+                ));
+            }
+            if points.len() >= MAX_ROWS {
+                return Err(data_err(source, ln, format!("more than {MAX_ROWS} rows")));
+            }
+            points.push((throttle, if grams { thrust * 9.80665e-3 } else { thrust }));
+        }
+        if points.is_empty() {
+            return Err(data_err(source, hl, "no bench points after the header"));
+        }
+        Ok(Self { points })
+    }
+
+    /// The CSV form (thrust in N), read back equal by [`Self::from_csv`].
+    pub fn to_csv(&self, comment: &str) -> String {
+        let mut s = String::new();
+        for l in comment.lines() {
+            s.push_str("# ");
+            s.push_str(l);
+            s.push('\n');
+        }
+        s.push_str("throttle_pct,thrust_n\n");
+        for (t, f) in &self.points {
+            s.push_str(&format!("{},{}\n", num(*t), num(*f)));
+        }
+        s
+    }
+
+    /// Thrust at `throttle_pct`, N (linear between points, to 0 N at 0 %, held above).
+    pub fn thrust_n(&self, throttle_pct: f64) -> f64 {
+        let p = &self.points;
+        let t = if throttle_pct.is_finite() {
+            throttle_pct.clamp(0.0, 100.0)
+        } else {
+            0.0
+        };
+        let (t0, f0) = p[0];
+        if t <= t0 {
+            return if t0 > 0.0 { f0 * t / t0 } else { f0 };
+        }
+        for w in p.windows(2) {
+            let ((a, fa), (b, fb)) = (w[0], w[1]);
+            if t <= b {
+                return fa + (fb - fa) * (t - a) / (b - a);
+            }
+        }
+        p[p.len() - 1].1
+    }
+
+    /// The throttle that gives `thrust_n` by the same interpolation (the
+    /// table's thrust must rise; where it is flat the lowest throttle is taken).
+    pub fn throttle_pct(&self, thrust_n: f64) -> f64 {
+        let p = &self.points;
+        let (t0, f0) = p[0];
+        if thrust_n <= f0 {
+            return if f0 > 0.0 {
+                t0 * thrust_n.max(0.0) / f0
+            } else {
+                t0
+            };
+        }
+        for w in p.windows(2) {
+            let ((a, fa), (b, fb)) = (w[0], w[1]);
+            if thrust_n <= fb && fb > fa {
+                return a + (b - a) * (thrust_n - fa) / (fb - fa);
+            }
+        }
+        p[p.len() - 1].0
+    }
+}
+
+/// PWM pulse width to throttle: 1000 us is 0 %, 2000 us is 100 %.
+pub fn throttle_from_pwm_us(pwm_us: f64) -> f64 {
+    ((pwm_us - 1000.0) / 10.0).clamp(0.0, 100.0)
+}
+
+/// Throttle to PWM pulse width, the inverse of [`throttle_from_pwm_us`].
+pub fn pwm_us_from_throttle(throttle_pct: f64) -> f64 {
+    1000.0 + 10.0 * throttle_pct
+}
+
+// ------------------------------------------------------------ flight log
+
+/// What a log's motor columns hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CommandKind {
+    Rpm,
+    ThrottlePct,
+    PwmUs,
+}
+
+impl CommandKind {
+    fn column(self, i: usize) -> String {
+        match self {
+            Self::Rpm => format!("rpm_{i}"),
+            Self::ThrottlePct => format!("throttle_{i}_pct"),
+            Self::PwmUs => format!("pwm_{i}_us"),
+        }
+    }
+}
+
+/// One logged instant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LogRow {
+    pub t_s: f64,
+    /// One command per motor, in the log's unit.
+    pub commands: Vec<f64>,
+    /// Measured roll, pitch, yaw where logged, rad.
+    pub measured_rad: [Option<f64>; 3],
+}
+
+/// A parsed flight log.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlightLog {
+    pub kind: CommandKind,
+    pub motors: usize,
+    /// Which of roll, pitch, yaw the log measured.
+    pub has_measured: [bool; 3],
+    pub rows: Vec<LogRow>,
+}
+
+const ANGLE_COLUMNS: [&str; 3] = ["roll_rad", "pitch_rad", "yaw_rad"];
+
+impl FlightLog {
+    /// Parses a flight-log CSV (see the module docs); errors name the line and column.
+    pub fn from_csv(text: &str, source: &str) -> Result<Self, ModelError> {
+        let mut rows = lines(text);
+        let Some((hl, header)) = rows.next() else {
+            return Err(data_err(
+                source,
+                0,
+                "empty: expected a header starting `t_s,`",
+            ));
+        };
+        let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+        if cols.first() != Some(&"t_s") {
+            return Err(data_err(
+                source,
+                hl,
+                format!("the first column must be `t_s`, got `{}`", short(cols[0])),
+            ));
+        }
+        for (k, c) in cols.iter().enumerate() {
+            if cols[..k].contains(c) {
+                return Err(data_err(
+                    source,
+                    hl,
+                    format!("column `{}` appears twice", short(c)),
+                ));
+            }
+        }
+        let kind = [
+            CommandKind::Rpm,
+            CommandKind::ThrottlePct,
+            CommandKind::PwmUs,
+        ]
+        .into_iter()
+        .find(|k| cols.contains(&k.column(1).as_str()))
+        .ok_or_else(|| {
+            data_err(
+                source,
+                hl,
+                "no motor columns: expected `rpm_1`, `throttle_1_pct` or `pwm_1_us` and on",
+            )
+        })?;
+        let mut motor_idx = Vec::new();
+        while let Some(pos) = cols
+            .iter()
+            .position(|c| *c == kind.column(motor_idx.len() + 1))
+        {
+            motor_idx.push(pos);
+            if motor_idx.len() > crate::physics::vehicle::MAX_MOTORS {
+                return Err(data_err(
+                    source,
+                    hl,
+                    format!("more than {} motors", crate::physics::vehicle::MAX_MOTORS),
+                ));
+            }
+        }
+        let angle_idx: [Option<usize>; 3] =
+            ANGLE_COLUMNS.map(|a| cols.iter().position(|c| *c == a));
+        for (k, c) in cols.iter().enumerate().skip(1) {
+            if !motor_idx.contains(&k) && !angle_idx.contains(&Some(k)) {
+                return Err(data_err(
+                    source,
+                    hl,
+                    format!(
+                        "unknown column `{}` (motor columns run {}..{} without gaps, one kind; angles are {})",
+                        short(c),
+                        kind.column(1),
+                        kind.column(motor_idx.len()),
+                        ANGLE_COLUMNS.join(", ")
+                    ),
+                ));
+            }
+        }
+        let mut out = Vec::new();
+        for (ln, l) in rows {
+            let cells: Vec<&str> = l.split(',').collect();
+            if cells.len() != cols.len() {
+                return Err(data_err(
+                    source,
+                    ln,
+                    format!("expected {} columns, got {}", cols.len(), cells.len()),
+                ));
+            }
+            let t_s = number(source, ln, "t_s", cells[0])?;
+            if t_s < 0.0 {
+                return Err(data_err(
+                    source,
+                    ln,
+                    format!("column `t_s`: must not be negative, got {t_s}"),
+                ));
+            }
+            if let Some(prev) = out.last().map(|r: &LogRow| r.t_s) {
+                if t_s <= prev {
+                    return Err(data_err(
+                        source,
+                        ln,
+                        format!("column `t_s`: must increase, {t_s} after {prev}"),
+                    ));
+                }
+            }
+            if t_s > 1.0e5 {
+                return Err(data_err(
+                    source,
+                    ln,
+                    format!("column `t_s`: at most 1e5 s, got {t_s}"),
+                ));
+            }
+            let mut commands = Vec::with_capacity(motor_idx.len());
+            for (i, &c) in motor_idx.iter().enumerate() {
+                let name = kind.column(i + 1);
+                let v = number(source, ln, &name, cells[c])?;
+                let (lo, hi) = match kind {
+                    CommandKind::Rpm => (0.0, 1.0e6),
+                    CommandKind::ThrottlePct => (0.0, 100.0),
+                    CommandKind::PwmUs => (0.0, 3000.0),
+                };
+                if !(lo..=hi).contains(&v) {
+                    return Err(data_err(
+                        source,
+                        ln,
+                        format!("column `{name}`: must be within {lo}..={hi}, got {v}"),
+                    ));
+                }
+                commands.push(v);
+            }
+            let mut measured_rad = [None; 3];
+            for k in 0..3 {
+                if let Some(c) = angle_idx[k] {
+                    let v = number(source, ln, ANGLE_COLUMNS[k], cells[c])?;
+                    if v.abs() > 100.0 {
+                        return Err(data_err(
+                            source,
+                            ln,
+                            format!(
+                                "column `{}`: an angle in rad within +-100, got {v}",
+                                ANGLE_COLUMNS[k]
+                            ),
+                        ));
+                    }
+                    measured_rad[k] = Some(v);
+                }
+            }
+            if out.len() >= MAX_ROWS {
+                return Err(data_err(source, ln, format!("more than {MAX_ROWS} rows")));
+            }
+            out.push(LogRow {
+                t_s,
+                commands,
+                measured_rad,
+            });
+        }
+        if out.len() < 2 {
+            return Err(data_err(
+                source,
+                hl,
+                "a log needs at least two rows after the header",
+            ));
+        }
+        Ok(Self {
+            kind,
+            motors: motor_idx.len(),
+            has_measured: angle_idx.map(|i| i.is_some()),
+            rows: out,
+        })
+    }
+
+    /// The CSV form, read back equal by [`Self::from_csv`].
+    pub fn to_csv(&self, comment: &str) -> String {
+        let mut s = String::new();
+        for l in comment.lines() {
+            s.push_str("# ");
+            s.push_str(l);
+            s.push('\n');
+        }
+        let mut header = vec!["t_s".to_owned()];
+        header.extend((1..=self.motors).map(|i| self.kind.column(i)));
+        for k in 0..3 {
+            if self.has_measured[k] {
+                header.push(ANGLE_COLUMNS[k].to_owned());
+            }
+        }
+        s.push_str(&header.join(","));
+        s.push('\n');
+        for r in &self.rows {
+            let mut cells = vec![num(r.t_s)];
+            cells.extend(r.commands.iter().map(|c| num(*c)));
+            for k in 0..3 {
+                if self.has_measured[k] {
+                    cells.push(num(r.measured_rad[k].unwrap_or(0.0)));
+                }
+            }
+            s.push_str(&cells.join(","));
+            s.push('\n');
+        }
+        s
+    }
+}
+
+// ------------------------------------------------------------ replay
+
+/// The paper's model corrections.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Corrections {
+    /// Every motor's speed is multiplied by this (the paper: 0.70).
+    pub rpm_scale: f64,
+    /// Per-motor speed factors (the paper: motor 2 at 1.045); empty = all 1.
+    pub motor_rpm_scale: Vec<f64>,
+    /// Per-motor change of arm length in the x-y plane, m; empty = none.
+    pub arm_delta_m: Vec<f64>,
+}
+
+impl Default for Corrections {
+    fn default() -> Self {
+        Self {
+            rpm_scale: 1.0,
+            motor_rpm_scale: Vec::new(),
+            arm_delta_m: Vec::new(),
+        }
+    }
+}
+
+impl Corrections {
+    /// Checks the corrections against a vehicle of `n` motors; errors name the option.
+    pub fn validate(&self, n: usize) -> Result<(), ModelError> {
+        crate::physics::error::positive("rpm_scale", self.rpm_scale)?;
+        if self.rpm_scale > 10.0 {
+            return Err(ModelError::invalid("rpm_scale", "must be at most 10"));
+        }
+        for (name, v) in [
+            ("motor_rpm_scale", &self.motor_rpm_scale),
+            ("arm_delta_m", &self.arm_delta_m),
+        ] {
+            if !v.is_empty() && v.len() != n {
+                return Err(ModelError::invalid(
+                    name,
+                    format!("needs one value per motor ({n}), got {}", v.len()),
+                ));
+            }
+        }
+        for (i, s) in self.motor_rpm_scale.iter().enumerate() {
+            crate::physics::error::positive(&format!("motor_rpm_scale[{i}]"), *s)?;
+            if *s > 10.0 {
+                return Err(ModelError::invalid(
+                    format!("motor_rpm_scale[{i}]"),
+                    "must be at most 10",
+                ));
+            }
+        }
+        for (i, d) in self.arm_delta_m.iter().enumerate() {
+            crate::physics::error::finite(&format!("arm_delta_m[{i}]"), *d)?;
+            if d.abs() > 1.0 {
+                return Err(ModelError::invalid(
+                    format!("arm_delta_m[{i}]"),
+                    "must be within +-1 m",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The vehicle with its arms lengthened by `arm_delta_m` (radially in x-y).
+    pub fn apply_to_vehicle(&self, vehicle: &Vehicle) -> Vehicle {
+        let mut v = vehicle.clone();
+        for (m, d) in v.motors.iter_mut().zip(&self.arm_delta_m) {
+            let r = m.position_body_m;
+            let xy = DVec3::new(r.x, r.y, 0.0);
+            let len = xy.length();
+            if len > 0.0 {
+                m.position_body_m = r + xy * (d / len);
+            }
+        }
+        v
+    }
+
+    /// The factor on motor `i`'s speed.
+    pub fn rpm_factor(&self, i: usize) -> f64 {
+        self.rpm_scale * self.motor_rpm_scale.get(i).copied().unwrap_or(1.0)
+    }
+}
+
+/// One replayed row: time, simulated and measured angles, the speeds used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplayRow {
+    pub t_s: f64,
+    pub simulated_rad: [f64; 3],
+    pub measured_rad: [Option<f64>; 3],
+    pub rpm: Vec<f64>,
+}
+
+/// The replay's result.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ReplaySummary {
+    /// Largest |simulated - measured| per angle, rad (None where the log has no such column).
+    pub max_divergence_roll_rad: Option<f64>,
+    pub max_divergence_pitch_rad: Option<f64>,
+    pub max_divergence_yaw_rad: Option<f64>,
+    /// Times of those largest divergences, s.
+    pub at_roll_s: Option<f64>,
+    pub at_pitch_s: Option<f64>,
+    pub at_yaw_s: Option<f64>,
+    pub rows: usize,
+    pub duration_s: f64,
+    /// Set when the simulation diverged before the log's end (compared up to there).
+    pub stopped: Option<String>,
+}
+
+/// The log's motor speeds, rpm (with the corrections' factors), row by row.
+pub fn log_rpm(
+    log: &FlightLog,
+    scenario: &Scenario,
+    calibration: Option<&Calibration>,
+    corrections: &Corrections,
+) -> Result<Vec<Vec<f64>>, ModelError> {
+    let motors = &scenario.vehicle.motors;
+    if log.motors != motors.len() {
+        return Err(ModelError::invalid(
+            "log",
+            format!(
+                "has {} motor columns; the scenario's vehicle has {} motors",
+                log.motors,
+                motors.len()
+            ),
+        ));
+    }
+    if log.kind != CommandKind::Rpm && calibration.is_none() {
+        return Err(ModelError::invalid(
+            "calibration",
+            "the log gives throttle or PWM; a bench calibration (--calibration BENCH.csv) turns it into thrust and rpm",
+        ));
+    }
+    let rho = scenario.environment.air_density_kg_m3;
+    Ok(log
+        .rows
+        .iter()
+        .map(|r| {
+            r.commands
+                .iter()
+                .zip(motors)
+                .enumerate()
+                .map(|(i, (c, m))| {
+                    let rpm = match (log.kind, calibration) {
+                        (CommandKind::Rpm, _) => *c,
+                        (CommandKind::ThrottlePct, Some(cal)) => {
+                            rpm_for_static_thrust(&m.propeller, rho, cal.thrust_n(*c))
+                        }
+                        (CommandKind::PwmUs, Some(cal)) => rpm_for_static_thrust(
+                            &m.propeller,
+                            rho,
+                            cal.thrust_n(throttle_from_pwm_us(*c)),
+                        ),
+                        (_, None) => 0.0,
+                    };
+                    rpm * corrections.rpm_factor(i)
+                })
+                .collect()
+        })
+        .collect())
+}
+
+fn wrap_pi(a: f64) -> f64 {
+    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+}
+
+/// Replays `log` through `scenario`'s vehicle at its `run.dt_s` (the run's
+/// duration and inputs are not used) and compares the attitude row by row.
+pub fn replay(
+    log: &FlightLog,
+    scenario: &Scenario,
+    calibration: Option<&Calibration>,
+    corrections: &Corrections,
+) -> Result<(Vec<ReplayRow>, ReplaySummary), ModelError> {
+    corrections.validate(scenario.vehicle.motors.len())?;
+    let rpm_rows = log_rpm(log, scenario, calibration, corrections)?;
+    let vehicle = corrections.apply_to_vehicle(&scenario.vehicle);
+    let dt = scenario.run.dt_s;
+    let t0 = log.rows[0].t_s;
+    let t_end = log.rows[log.rows.len() - 1].t_s;
+    let steps = ((t_end - t0) / dt).round();
+    if steps > crate::physics::scenario::MAX_STEPS as f64 {
+        return Err(ModelError::invalid(
+            "log",
+            format!(
+                "{} s at dt = {dt} s is more than {} steps",
+                t_end - t0,
+                crate::physics::scenario::MAX_STEPS
+            ),
+        ));
+    }
+    let mut sim = Simulator::new(vehicle, scenario.environment, dt)?;
+    let mut initial: State = scenario.initial;
+    let first = &log.rows[0];
+    if first.measured_rad.iter().any(Option::is_some) {
+        let e = euler_from_quat(initial.nav_from_body);
+        let a = |k: usize, d: f64| first.measured_rad[k].unwrap_or(d);
+        initial.nav_from_body = quat_from_euler(a(0, e.x), a(1, e.y), a(2, e.z));
+    }
+    sim.reset(initial, &rpm_rows[0]);
+    let mut out = Vec::with_capacity(log.rows.len());
+    let mut inputs = Inputs::default();
+    let mut stopped = None;
+    let mut k: u64 = 0;
+    'rows: for (row_i, row) in log.rows.iter().enumerate() {
+        // Step until the simulator reaches this row's time, holding the previous row's command.
+        let target = ((row.t_s - t0) / dt - 1e-9).ceil().max(0.0) as u64;
+        while k < target {
+            let held = &rpm_rows[row_i.saturating_sub(1)];
+            inputs.rpm.clear();
+            inputs.rpm.extend_from_slice(held);
+            if let Err(e) = sim.step(&inputs) {
+                stopped = Some(e.to_string());
+                break 'rows;
+            }
+            k += 1;
+        }
+        let e = sim.state().euler_rad();
+        out.push(ReplayRow {
+            t_s: row.t_s,
+            simulated_rad: [e.x, e.y, e.z],
+            measured_rad: row.measured_rad,
+            rpm: rpm_rows[row_i].clone(),
+        });
+    }
+    let mut max: [Option<(f64, f64)>; 3] = [None; 3];
+    for r in &out {
+        for a in 0..3 {
+            if let Some(m) = r.measured_rad[a] {
+                let mut d = r.simulated_rad[a] - m;
+                if a == 2 {
+                    d = wrap_pi(d);
+                }
+                let d = d.abs();
+                if max[a].is_none_or(|(best, _)| d > best) {
+                    max[a] = Some((d, r.t_s));
+                }
+            }
+        }
+    }
+    let summary = ReplaySummary {
+        max_divergence_roll_rad: max[0].map(|m| m.0),
+        max_divergence_pitch_rad: max[1].map(|m| m.0),
+        max_divergence_yaw_rad: max[2].map(|m| m.0),
+        at_roll_s: max[0].map(|m| m.1),
+        at_pitch_s: max[1].map(|m| m.1),
+        at_yaw_s: max[2].map(|m| m.1),
+        rows: out.len(),
+        duration_s: t_end - t0,
+        stopped,
+    };
+    Ok((out, summary))
+}
+
+// ------------------------------------------------------------ shipped example
+
+/// The made-up ESC of the shipped example: motor speed proportional to throttle, rpm per %.
+pub const EXAMPLE_RPM_PER_PCT: f64 = 100.0;
+/// The example log's sample period, s (100 Hz, a logger's rate).
+pub const EXAMPLE_LOG_PERIOD_S: f64 = 0.01;
+/// The example "real" vehicle's motor 2 runs this much fast (as the paper found).
+pub const EXAMPLE_MOTOR2_FACTOR: f64 = 1.045;
+/// The example "real" vehicle's arms are this much longer than the model's, m.
+pub const EXAMPLE_ARM_DELTA_M: f64 = 0.003;
+
+/// The shipped validation example, generated by this code (see [`example`]).
+pub struct Example {
+    /// The model: the V-tail preset (APC table), as a scenario file.
+    pub scenario_toml: String,
+    /// Bench table at 10 %..100 % throttle.
+    pub bench_csv: String,
+    /// A flight whose vehicle is exactly the model: replays to zero divergence.
+    pub log_exact_csv: String,
+    /// A flight whose vehicle has motor 2 at +4.5 % rpm and arms 3 mm longer:
+    /// diverges unless the same corrections are given.
+    pub log_mismatch_csv: String,
+}
+
+/// Generates the example: the bench table of a made-up ESC (speed
+/// [`EXAMPLE_RPM_PER_PCT`] x throttle, thrust from the propeller's static
+/// CT), and 6 s of V-tail flight under the stabilising controller with a
+/// roll doublet and a yaw turn, logged at 100 Hz as PWM with the attitude.
+/// The controller runs at the log's rate so that each logged command is
+/// exactly what the vehicle flew for that 10 ms.
+pub fn example() -> Result<Example, ModelError> {
+    use crate::physics::control::{Controller, Gains, Setpoint};
+    use crate::physics::presets::Preset;
+    use crate::physics::scenario::{BaseRpm, RunSpec};
+    let vehicle = Preset::VTail.apc_vehicle();
+    let env = crate::physics::Environment::default();
+    let rho = env.air_density_kg_m3;
+    let prop = &vehicle.motors[0].propeller;
+    let bench = Calibration {
+        points: (1..=10)
+            .map(|k| {
+                let t = 10.0 * k as f64;
+                (t, prop.static_thrust_n(rho, EXAMPLE_RPM_PER_PCT * t))
+            })
+            .collect(),
+    };
+    let scenario = Scenario {
+        name: "validation-vtail".into(),
+        vehicle: vehicle.clone(),
+        environment: env,
+        initial: State::default(),
+        controller: None,
+        run: RunSpec {
+            duration_s: 6.0,
+            dt_s: 0.001,
+            base_rpm: BaseRpm::Trim,
+            steps: vec![],
+            disturbances: vec![],
+            setpoints: vec![],
+        },
+    };
+    let fly = |truth: &Corrections| -> Result<FlightLog, ModelError> {
+        let real = truth.apply_to_vehicle(&vehicle);
+        let mut c = Controller::new(&vehicle, &env, Gains::default())?;
+        let mut sim = Simulator::new(real, env, 0.001)?;
+        sim.reset(State::default(), &c.trim_rpm());
+        c.reset(sim.state());
+        let per_row = (EXAMPLE_LOG_PERIOD_S / 0.001).round() as u64;
+        let mut rows = Vec::new();
+        let mut inputs = Inputs::default();
+        for r in 0..=600u64 {
+            let t = r as f64 * EXAMPLE_LOG_PERIOD_S;
+            let sp = Setpoint {
+                roll_rad: if (1.0..1.5).contains(&t) {
+                    0.2
+                } else if (1.5..2.0).contains(&t) {
+                    -0.2
+                } else {
+                    0.0
+                },
+                yaw_rate_rad_s: if (3.0..4.0).contains(&t) { 0.8 } else { 0.0 },
+                ..Default::default()
+            };
+            let cmd = c.update(sim.state(), &sp, EXAMPLE_LOG_PERIOD_S).to_vec();
+            // The logged PWM is what the flight controller sent; the real motors
+            // turn at that speed times the truth's factors.
+            let pwm: Vec<f64> = cmd
+                .iter()
+                .map(|rpm| {
+                    let throttle = bench.throttle_pct(prop.static_thrust_n(rho, *rpm));
+                    pwm_us_from_throttle(throttle)
+                })
+                .collect();
+            let e = sim.state().euler_rad();
+            rows.push(LogRow {
+                t_s: t,
+                commands: pwm.clone(),
+                measured_rad: [Some(e.x), Some(e.y), Some(e.z)],
+            });
+            // What the model makes of the logged PWM, times the truth's factors.
+            inputs.rpm = pwm
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    rpm_for_static_thrust(prop, rho, bench.thrust_n(throttle_from_pwm_us(*p)))
+                        * truth.rpm_factor(i)
+                })
+                .collect();
+            if r < 600 {
+                for _ in 0..per_row {
+                    sim.step(&inputs)?;
+                }
+            }
+        }
+        Ok(FlightLog {
+            kind: CommandKind::PwmUs,
+            motors: 4,
+            has_measured: [true; 3],
+            rows,
+        })
+    };
+    let exact = fly(&Corrections::default())?;
+    let mismatch = fly(&Corrections {
+        rpm_scale: 1.0,
+        motor_rpm_scale: vec![1.0, EXAMPLE_MOTOR2_FACTOR, 1.0, 1.0],
+        arm_delta_m: vec![EXAMPLE_ARM_DELTA_M; 4],
+    })?;
+    let note = "Generated by `tiltlab replay-example` (src/physics/replay.rs), not measured.";
+    Ok(Example {
+        scenario_toml: format!("# {note}\n{}", scenario.to_file().to_toml()),
+        bench_csv: bench.to_csv(&format!(
+            "{note}\nA made-up ESC: motor speed = {EXAMPLE_RPM_PER_PCT} rpm per % throttle; thrust from the APC 9x4.5MR static CT at rho = {rho}."
+        )),
+        log_exact_csv: exact.to_csv(&format!(
+            "{note}\nV-tail under the stabilising controller at 100 Hz: roll doublet at 1-2 s, yaw turn at 3-4 s.\nThe flying vehicle is exactly the model: the replay gives zero divergence."
+        )),
+        log_mismatch_csv: mismatch.to_csv(&format!(
+            "{note}\nAs the exact log, but the flying vehicle's motor 2 turns {EXAMPLE_MOTOR2_FACTOR} x faster and its arms are {EXAMPLE_ARM_DELTA_M} m longer.\nReplay with --motor-rpm-scale 1,{EXAMPLE_MOTOR2_FACTOR},1,1 --arm-delta-mm 3,3,3,3 for zero divergence."
+        )),
+    })
+}
