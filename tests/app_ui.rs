@@ -96,3 +96,109 @@ fn the_effectiveness_panel_shows_the_rank_and_authority() {
     // M1's thrust moment about roll per newton: -r_y = -0.2 N m/N, shown in the grid.
     h.get_by_label("-0.200");
 }
+
+#[test]
+fn stabilised_mode_flies_from_the_keyboard() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("stabilised").click();
+    h.step();
+    assert!(h.state().live.stabilised());
+    h.get_by_label_contains("Keys: W/S pitch");
+    // Holding D rolls right at half stick (shift for full).
+    h.key_down(egui::Key::D);
+    h.step();
+    h.step();
+    assert_eq!(h.state().live.sticks.roll, 0.5);
+    for _ in 0..10 {
+        h.state_mut().live.advance(0.1);
+    }
+    let roll = h.state().live.state().euler_rad().x;
+    assert!(
+        (roll - 15f64.to_radians()).abs() < 1f64.to_radians(),
+        "{roll}"
+    );
+    // Let go: the stick centres.
+    h.key_up(egui::Key::D);
+    h.step();
+    h.step();
+    assert_eq!(h.state().live.sticks.roll, 0.0);
+    // Back to direct commands: the sliders take over at the speeds last flown.
+    h.get_by_label("direct motor commands").click();
+    h.step();
+    assert!(!h.state().live.stabilised());
+}
+
+#[test]
+fn compare_and_sweep_panels_work_from_their_buttons() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Compare configurations").click();
+    h.step();
+    h.get_by_role_and_label(egui::accesskit::Role::CheckBox, "Normal")
+        .click();
+    h.step();
+    h.step();
+    let ghosts: Vec<String> = h
+        .state()
+        .live
+        .ghosts
+        .iter()
+        .map(|g| g.label.clone())
+        .collect();
+    assert_eq!(ghosts, ["Normal"]);
+    h.get_by_label_contains("ghost 1: Normal");
+    // The ghost is in the frame's geometry: more triangles than the vehicle alone.
+    let with = tiltlab::app::build_mesh(&h.state().live, &h.state().scene);
+    h.state_mut().live.remove_ghost(0);
+    let without = tiltlab::app::build_mesh(&h.state().live, &h.state().scene);
+    assert!(with.triangles.len() > without.triangles.len());
+    h.get_by_label("Compare configurations").click();
+    h.step();
+    h.get_by_label("Tilt sweep").click();
+    h.step();
+    h.get_by_label("sweep V-tail 0..45°").click();
+    h.step();
+    h.step();
+    h.get_by_label_contains("V-tail (APC 9x4.5MR)");
+}
+
+#[test]
+fn pasted_px4_parameters_replace_the_configuration_or_are_refused() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Share and keep").click();
+    h.step();
+    // The dihedral preset's own export, pasted back.
+    let v = tiltlab::physics::presets::Preset::Dihedral.apc_vehicle();
+    let rpm = tiltlab::physics::trim::trim(&v, &Default::default())
+        .unwrap()
+        .rpm;
+    let text =
+        tiltlab::physics::px4::export_params(&tiltlab::physics::px4::rotors(&v, &rpm), "test");
+    h.state_mut().px4_paste_for_test(&text);
+    h.get_by_label("Import pasted PX4 parameters")
+        .click_accesskit();
+    h.step();
+    let c = &h.state().live.config;
+    assert!(
+        h.state().live.notice.is_none(),
+        "{:?}",
+        h.state().live.notice
+    );
+    assert_eq!(c.preset, "dihedral", "{c:?}");
+    assert!((c.motors[0].tilt_deg[0] + 14.0).abs() < 1e-9);
+    // Garbage is refused with a message and the configuration stays.
+    h.state_mut().px4_paste_for_test("CA_ROTOR_COUNT = banana");
+    h.get_by_label("Import pasted PX4 parameters")
+        .click_accesskit();
+    h.step();
+    assert_eq!(h.state().live.config.preset, "dihedral");
+    assert!(h
+        .state()
+        .live
+        .notice
+        .as_deref()
+        .unwrap_or("")
+        .starts_with("PX4 parameters:"));
+}

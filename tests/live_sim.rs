@@ -128,3 +128,102 @@ fn the_downloadable_scenario_reads_back() {
         .unwrap();
     assert_eq!(&sc.vehicle, live.vehicle());
 }
+
+#[test]
+fn ghosts_replay_a_manoeuvre_exactly_as_the_cli_runs_their_preset() {
+    // Compare mode: a V-tail with the normal and dihedral quads beside it;
+    // the yaw manoeuvre flies each on its own trim, so every ghost's state
+    // equals the CLI's run of its own preset, bit for bit.
+    let prop = Propeller::apc_9x45mr();
+    let mut live = LiveSim::new(Preset::VTail);
+    for p in [Preset::Normal, Preset::Dihedral] {
+        live.add_ghost(p.label(), Some(p), p.apc_vehicle()).unwrap();
+    }
+    assert!(live
+        .add_ghost("third", None, Preset::Normal.apc_vehicle())
+        .is_err());
+    live.start_manoeuvre(Experiment::Yaw);
+    let n = 1500;
+    for _ in 0..n {
+        live.step_once();
+    }
+    for (g, p) in live.ghosts.iter().zip([Preset::Normal, Preset::Dihedral]) {
+        let (records, _) = experiments::run(p, Experiment::Yaw, &prop).unwrap();
+        assert_eq!(*g.state(), records[n].state, "{p:?}");
+        assert!(g.stopped.is_none());
+        assert!(!g.history.is_empty());
+    }
+    let (records, _) = experiments::run(Preset::VTail, Experiment::Yaw, &prop).unwrap();
+    assert_eq!(*live.state(), records[n].state);
+}
+
+#[test]
+fn ghosts_take_the_same_offsets_from_their_own_trim_in_direct_mode() {
+    let mut live = LiveSim::new(Preset::VTail);
+    live.add_ghost("Normal", Some(Preset::Normal), Preset::Normal.apc_vehicle())
+        .unwrap();
+    // +200 rpm on M1 of the main vehicle: the ghost's M1 runs 200 rpm over its trim.
+    let mut config = live.config.clone();
+    config.motors[0].delta_rpm += 200.0;
+    live.set_config(config).unwrap();
+    live.step_once();
+    let trim = tiltlab::physics::trim::trim(&Preset::Normal.apc_vehicle(), &Default::default())
+        .unwrap()
+        .rpm;
+    let g = &live.ghosts[0];
+    assert!(
+        (g.motor_outputs()[0].rpm - (trim[0] + 200.0)).abs() < 1e-6,
+        "{:?}",
+        g.motor_outputs()[0]
+    );
+    assert!((g.motor_outputs()[1].rpm - trim[1]).abs() < 1e-6);
+}
+
+#[test]
+fn stabilised_flight_follows_the_sticks_and_levels_when_they_are_released() {
+    let mut live = LiveSim::new(Preset::VTail);
+    live.apply_patch_json(r#"{"stabilised": true, "sticks": [0.5, 0, 0, 0]}"#)
+        .unwrap();
+    assert!(live.stabilised());
+    for _ in 0..10 {
+        live.advance(0.1);
+    }
+    // Half roll stick asks for half the 30 deg tilt limit.
+    let roll = live.state().euler_rad().x;
+    assert!(
+        (roll - 15f64.to_radians()).abs() < 1f64.to_radians(),
+        "{roll}"
+    );
+    live.apply_patch_json(r#"{"sticks": [0, 0, 0, 0]}"#)
+        .unwrap();
+    for _ in 0..20 {
+        live.advance(0.1);
+    }
+    let e = live.state().euler_rad();
+    assert!(
+        e.x.abs() < 0.5f64.to_radians() && e.y.abs() < 0.5f64.to_radians(),
+        "{e:?}"
+    );
+    let s = live.state_json("test");
+    assert_eq!(s["stabilised"], true);
+    // Bad sticks are refused by name; the flight goes on.
+    let err = live
+        .apply_patch_json(r#"{"sticks": [2, 0, 0, 0]}"#)
+        .unwrap_err();
+    assert!(err.starts_with("sticks[0]"), "{err}");
+    // A geometry the controller cannot fly (all spins the same) turns it off with a notice.
+    let mut config = live.config.clone();
+    for m in &mut config.motors {
+        m.spin = "cw".into();
+    }
+    live.set_config(config).unwrap();
+    assert!(!live.stabilised());
+    assert!(
+        live.notice
+            .as_deref()
+            .unwrap_or("")
+            .contains("stabilised flight off"),
+        "{:?}",
+        live.notice
+    );
+}

@@ -70,16 +70,17 @@ impl LiveConfig {
         self.preset = p.key().into();
     }
 
-    /// After an edit: `custom` unless the tilts and spins equal a preset's.
+    /// After an edit: `custom` unless the tilts (within 1e-9 deg, so an
+    /// imported geometry's rounding still counts) and spins equal a preset's.
     pub fn classify(&mut self) {
         self.preset = Preset::ALL
             .into_iter()
             .find(|&p| {
                 let f = Self::preset(p);
-                f.motors
-                    .iter()
-                    .zip(&self.motors)
-                    .all(|(a, b)| a.tilt_deg == b.tilt_deg && a.spin == b.spin)
+                f.motors.iter().zip(&self.motors).all(|(a, b)| {
+                    (0..2).all(|k| (a.tilt_deg[k] - b.tilt_deg[k]).abs() <= 1e-9)
+                        && a.spin == b.spin
+                })
             })
             .map_or("custom", |p| p.key())
             .into();
@@ -191,6 +192,10 @@ pub struct ConfigPatch {
     pub time_scale: Option<f64>,
     /// `true`: hold the trim speeds.
     pub trim: Option<bool>,
+    /// `true`: fly under the stabilising controller; `false`: direct motor commands.
+    pub stabilised: Option<bool>,
+    /// Stick positions `[roll, pitch, yaw, throttle]`, each in -1..=1.
+    pub sticks: Option<[f64; 4]>,
 }
 
 impl ConfigPatch {

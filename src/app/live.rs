@@ -8,6 +8,7 @@ use glam::DVec3;
 use serde::Serialize;
 
 use crate::app::config::{ConfigPatch, LiveConfig};
+use crate::physics::control::{Controller, Gains, Sticks};
 use crate::physics::experiments::{self, Experiment, PEAK_WINDOW_S};
 use crate::physics::presets::{Preset, VTAIL_YAW_MASS_KG};
 use crate::physics::scenario::RunSpec;
@@ -56,6 +57,40 @@ pub struct PeakReport {
     pub peak_rate_rad_s: f64,
 }
 
+/// The most configurations compared beside the main one.
+pub const MAX_GHOSTS: usize = 2;
+
+/// A configuration flown beside the main one from the same inputs (compare mode).
+pub struct Ghost {
+    /// What it is (a preset's label, or "snapshot").
+    pub label: String,
+    /// Its preset, when it is one (a manoeuvre then flies the paper's variant).
+    pub preset: Option<Preset>,
+    base_vehicle: Vehicle,
+    sim: Simulator,
+    trim_rpm: Vec<f64>,
+    controller: Option<Controller>,
+    inputs: Inputs,
+    pub history: VecDeque<Sample>,
+    pub trail: VecDeque<DVec3>,
+    /// Set when it diverged (it stops; the main run goes on).
+    pub stopped: Option<String>,
+}
+
+impl Ghost {
+    pub fn vehicle(&self) -> &Vehicle {
+        self.sim.vehicle()
+    }
+
+    pub fn state(&self) -> &State {
+        self.sim.state()
+    }
+
+    pub fn motor_outputs(&self) -> &[MotorOutput] {
+        self.sim.motor_outputs()
+    }
+}
+
 /// The live simulation.
 pub struct LiveSim {
     pub config: LiveConfig,
@@ -74,6 +109,16 @@ pub struct LiveSim {
     pub notice: Option<String>,
     inputs: Inputs,
     steps_total: u64,
+    /// The stabilising controller's gains (kept while it is off).
+    pub gains: Gains,
+    /// The stabilising controller when flying stabilised (None: direct motor commands).
+    controller: Option<Controller>,
+    /// The pilot's sticks (keyboard, gamepad, on-screen), read by the controller.
+    pub sticks: Sticks,
+    /// The trim of the current vehicle, when it has one.
+    trim_rpm: Option<Vec<f64>>,
+    /// Configurations flown beside this one (compare mode).
+    pub ghosts: Vec<Ghost>,
 }
 
 impl LiveSim {
@@ -105,7 +150,15 @@ impl LiveSim {
             notice: None,
             inputs: Inputs::default(),
             steps_total: 0,
+            gains: Gains::default(),
+            controller: None,
+            sticks: Sticks::default(),
+            trim_rpm: None,
+            ghosts: Vec::new(),
         };
+        s.trim_rpm = trim(s.sim.vehicle(), s.sim.environment())
+            .ok()
+            .map(|t| t.rpm);
         s.reset();
         Ok(s)
     }
@@ -140,10 +193,22 @@ impl LiveSim {
         self.manoeuvre.as_ref().map(|m| m.experiment)
     }
 
-    /// Back to rest at the origin; history and trail cleared.
+    /// Back to rest at the origin; history and trail cleared (ghosts too).
     pub fn reset(&mut self) {
         let rpm = self.config.rpm_commands();
         self.sim.reset(State::default(), &rpm);
+        if let Some(c) = &mut self.controller {
+            c.reset(&State::default());
+        }
+        for g in &mut self.ghosts {
+            g.sim.reset(State::default(), &g.trim_rpm);
+            if let Some(c) = &mut g.controller {
+                c.reset(&State::default());
+            }
+            g.history.clear();
+            g.trail.clear();
+            g.stopped = None;
+        }
         self.history.clear();
         self.trail.clear();
         self.accumulator_s = 0.0;
@@ -171,13 +236,182 @@ impl LiveSim {
         let vehicle = config.to_vehicle().map_err(|e| e.to_string())?;
         self.sim.set_vehicle(vehicle).map_err(|e| e.to_string())?;
         self.config = config;
+        self.trim_rpm = trim(self.sim.vehicle(), self.sim.environment())
+            .ok()
+            .map(|t| t.rpm);
+        if self.controller.is_some() {
+            // The allocation follows the new geometry; one it cannot fly drops to direct commands.
+            if let Err(e) = self.build_controller() {
+                self.controller = None;
+                self.notice = Some(format!("stabilised flight off: {e}"));
+            }
+        }
         self.refresh_outputs();
         Ok(())
     }
 
+    fn build_controller(&mut self) -> Result<(), String> {
+        let mut c = Controller::new(
+            self.sim.vehicle(),
+            self.sim.environment(),
+            self.gains.clone(),
+        )
+        .map_err(|e| e.to_string())?;
+        c.reset(self.sim.state());
+        self.controller = Some(c);
+        Ok(())
+    }
+
+    /// Whether the stabilising controller flies the vehicle.
+    pub fn stabilised(&self) -> bool {
+        self.controller.is_some()
+    }
+
+    /// The controller, when stabilised (for its status).
+    pub fn controller(&self) -> Option<&Controller> {
+        self.controller.as_ref()
+    }
+
+    /// Turns the stabilising controller on or off. On, it takes over from the
+    /// motor sliders (and stops a manoeuvre replay); a geometry it cannot fly
+    /// is refused with the reason and direct commands stay.
+    pub fn set_stabilised(&mut self, on: bool) -> Result<(), String> {
+        if !on {
+            if let Some(c) = self.controller.take() {
+                // Hand back to the sliders at the speeds the controller last used.
+                let rpm: Vec<f64> = self.sim.motor_rpm().to_vec();
+                drop(c);
+                self.config.set_rpm_commands(&rpm);
+            }
+            for g in &mut self.ghosts {
+                g.controller = None;
+            }
+            return Ok(());
+        }
+        self.build_controller()?;
+        self.manoeuvre = None;
+        for g in &mut self.ghosts {
+            g.controller =
+                Controller::new(g.sim.vehicle(), g.sim.environment(), self.gains.clone())
+                    .ok()
+                    .map(|mut c| {
+                        c.reset(g.sim.state());
+                        c
+                    });
+        }
+        Ok(())
+    }
+
+    /// Replaces the controller's gains (checked; the integrators are kept).
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), String> {
+        gains.validate("controller").map_err(|e| e.to_string())?;
+        let max_rpm_changed = gains.max_rpm != self.gains.max_rpm;
+        self.gains = gains;
+        if max_rpm_changed && self.controller.is_some() {
+            if let Err(e) = self.build_controller() {
+                self.controller = None;
+                self.notice = Some(format!("stabilised flight off: {e}"));
+            }
+        } else if let Some(c) = &mut self.controller {
+            c.set_gains(self.gains.clone()).map_err(|e| e.to_string())?;
+        }
+        for g in &mut self.ghosts {
+            if let Some(c) = &mut g.controller {
+                let _ = c.set_gains(self.gains.clone());
+            }
+        }
+        Ok(())
+    }
+
+    /// Flies `vehicle` beside the main configuration (at most [`MAX_GHOSTS`]).
+    pub fn add_ghost(
+        &mut self,
+        label: &str,
+        preset: Option<Preset>,
+        vehicle: Vehicle,
+    ) -> Result<(), String> {
+        if self.ghosts.len() >= MAX_GHOSTS {
+            return Err(format!(
+                "at most {MAX_GHOSTS} configurations beside this one"
+            ));
+        }
+        let env = *self.sim.environment();
+        let t = trim(&vehicle, &env).map_err(|e| format!("{label}: {e}"))?;
+        let mut sim = Simulator::new(vehicle.clone(), env, DT_S).map_err(|e| e.to_string())?;
+        sim.reset(State::default(), &t.rpm);
+        let controller = if self.controller.is_some() {
+            Some(
+                Controller::new(&vehicle, &env, self.gains.clone())
+                    .map_err(|e| format!("{label}: {e}"))?,
+            )
+        } else {
+            None
+        };
+        let n = vehicle.motors.len();
+        self.ghosts.push(Ghost {
+            label: label.to_owned(),
+            preset,
+            base_vehicle: vehicle,
+            sim,
+            trim_rpm: t.rpm,
+            controller,
+            inputs: Inputs {
+                rpm: vec![0.0; n],
+                ..Default::default()
+            },
+            history: VecDeque::new(),
+            trail: VecDeque::new(),
+            stopped: None,
+        });
+        self.reset();
+        Ok(())
+    }
+
+    /// Stops comparing with ghost `i`.
+    pub fn remove_ghost(&mut self, i: usize) {
+        if i < self.ghosts.len() {
+            self.ghosts.remove(i);
+        }
+    }
+
+    /// The ghosts' inputs this step: the manoeuvre on each one's own trim,
+    /// the same sticks under its own controller, or the main commands' offsets
+    /// from the main trim on each one's own trim.
+    fn fill_ghost_inputs(&mut self, k: u64) {
+        let main_offsets: Vec<f64> = match &self.trim_rpm {
+            Some(t) => self.inputs.rpm.iter().zip(t).map(|(c, t)| c - t).collect(),
+            None => vec![],
+        };
+        let setpoint = self.sticks.setpoint(&self.gains);
+        for g in &mut self.ghosts {
+            if g.stopped.is_some() {
+                continue;
+            }
+            if let Some(m) = &self.manoeuvre {
+                m.run.inputs_at(k, &g.trim_rpm, &mut g.inputs);
+            } else if let (Some(c), true) = (&mut g.controller, self.controller.is_some()) {
+                let rpm = c.update(g.sim.state(), &setpoint, DT_S);
+                g.inputs.rpm.clear();
+                g.inputs.rpm.extend_from_slice(rpm);
+                g.inputs.force_dist_body_n = DVec3::ZERO;
+                g.inputs.torque_dist_body_n_m = DVec3::ZERO;
+            } else {
+                g.inputs.rpm.clear();
+                g.inputs.rpm.extend(
+                    g.trim_rpm
+                        .iter()
+                        .enumerate()
+                        .map(|(i, t)| t + main_offsets.get(i).copied().unwrap_or(0.0)),
+                );
+                g.inputs.force_dist_body_n = DVec3::ZERO;
+                g.inputs.torque_dist_body_n_m = DVec3::ZERO;
+            }
+        }
+    }
+
     /// Re-evaluates the motors at the current state and commands (for display).
     fn refresh_outputs(&mut self) {
-        self.fill_inputs();
+        self.fill_inputs(false);
         self.sim.evaluate(&self.inputs);
     }
 
@@ -189,6 +423,22 @@ impl LiveSim {
         self.set_config(config)?;
         if patch.trim == Some(true) {
             self.trim();
+        }
+        if let Some(st) = patch.sticks {
+            for (k, v) in st.iter().enumerate() {
+                if !(v.is_finite() && (-1.0..=1.0).contains(v)) {
+                    return Err(format!("sticks[{k}]: must be within -1..=1, got {v}"));
+                }
+            }
+            self.sticks = Sticks {
+                roll: st[0],
+                pitch: st[1],
+                yaw: st[2],
+                throttle: st[3],
+            };
+        }
+        if let Some(on) = patch.stabilised {
+            self.set_stabilised(on)?;
         }
         if let Some(p) = patch.paused {
             self.paused = p;
@@ -219,6 +469,18 @@ impl LiveSim {
             }
         };
         self.config.set_rpm_commands(&trimmed);
+        // The paper's manoeuvres are open loop.
+        self.controller = None;
+        for g in &mut self.ghosts {
+            g.controller = None;
+            let mut v = g.base_vehicle.clone();
+            if g.preset == Some(Preset::VTail) && experiment == Experiment::Yaw {
+                v.mass_kg = VTAIL_YAW_MASS_KG;
+            }
+            if let (Ok(t), Ok(())) = (trim(&v, self.sim.environment()), g.sim.set_vehicle(v)) {
+                g.trim_rpm = t.rpm;
+            }
+        }
         let sc = experiments::scenario(
             Preset::Normal,
             experiment,
@@ -235,11 +497,23 @@ impl LiveSim {
         self.paused = false;
     }
 
-    fn fill_inputs(&mut self) {
+    /// The main inputs of the next step; `control` runs the controller (once
+    /// per step), else its last command is kept (for display).
+    fn fill_inputs(&mut self, control: bool) {
         let k = self.sim.step_index();
-        match &self.manoeuvre {
-            Some(m) => m.run.inputs_at(k, &m.base_rpm, &mut self.inputs),
-            None => {
+        match (&self.manoeuvre, &mut self.controller) {
+            (Some(m), _) => m.run.inputs_at(k, &m.base_rpm, &mut self.inputs),
+            (None, Some(c)) => {
+                if control || self.inputs.rpm.len() != self.sim.vehicle().motors.len() {
+                    let sp = self.sticks.setpoint(&self.gains);
+                    let rpm = c.update(self.sim.state(), &sp, DT_S);
+                    self.inputs.rpm.clear();
+                    self.inputs.rpm.extend_from_slice(rpm);
+                }
+                self.inputs.force_dist_body_n = DVec3::ZERO;
+                self.inputs.torque_dist_body_n_m = DVec3::ZERO;
+            }
+            (None, None) => {
                 self.inputs.rpm = self.config.rpm_commands();
                 self.inputs.force_dist_body_n = DVec3::ZERO;
                 self.inputs.torque_dist_body_n_m = DVec3::ZERO;
@@ -249,7 +523,18 @@ impl LiveSim {
 
     /// One physics step. A diverging step is undone, the run paused and a notice set.
     pub fn step_once(&mut self) {
-        self.fill_inputs();
+        self.fill_inputs(true);
+        let k0 = self.sim.step_index();
+        self.fill_ghost_inputs(k0);
+        for g in &mut self.ghosts {
+            if g.stopped.is_none() {
+                let before = *g.sim.state();
+                if let Err(e) = g.sim.step(&g.inputs) {
+                    g.sim.set_state(before);
+                    g.stopped = Some(e.to_string());
+                }
+            }
+        }
         let before = *self.sim.state();
         if let Err(e) = self.sim.step(&self.inputs) {
             self.sim.set_state(before);
@@ -278,30 +563,28 @@ impl LiveSim {
         if k.is_multiple_of(SAMPLE_EVERY_STEPS) {
             self.refresh_outputs();
             self.record();
+            for g in &mut self.ghosts {
+                if g.stopped.is_none() {
+                    g.sim.evaluate(&g.inputs);
+                    let t = g.sim.t_s();
+                    push_sample(
+                        &mut g.history,
+                        sample(t, g.sim.state(), g.sim.motor_outputs()),
+                    );
+                }
+            }
         }
         if k.is_multiple_of(TRAIL_EVERY_STEPS) {
-            self.trail.push_back(self.sim.state().position_nav_m);
-            while self.trail.len() > TRAIL_POINTS {
-                self.trail.pop_front();
+            push_trail(&mut self.trail, self.sim.state().position_nav_m);
+            for g in &mut self.ghosts {
+                push_trail(&mut g.trail, g.sim.state().position_nav_m);
             }
         }
     }
 
     fn record(&mut self) {
-        let s = self.sim.state();
-        let out = self.sim.motor_outputs();
-        self.history.push_back(Sample {
-            t_s: self.sim.t_s(),
-            euler_rad: s.euler_rad().to_array(),
-            rate_rad_s: s.rate_body_rad_s.to_array(),
-            thrust_n: out.iter().map(|o| o.thrust_n).collect(),
-            j: out.iter().map(|o| o.j).collect(),
-            v_axial_m_s: out.iter().map(|o| o.v_axial_m_s).collect(),
-        });
-        let cutoff = self.sim.t_s() - HISTORY_S;
-        while self.history.front().is_some_and(|f| f.t_s < cutoff) {
-            self.history.pop_front();
-        }
+        let s = sample(self.sim.t_s(), self.sim.state(), self.sim.motor_outputs());
+        push_sample(&mut self.history, s);
     }
 
     /// Advances by a frame's wall time: `time_scale * wall_dt` of simulated
@@ -382,6 +665,43 @@ impl LiveSim {
             "manoeuvre": self.manoeuvre().map(|e| e.key()),
             "last_peak": self.last_peak,
             "notice": self.notice,
+            "stabilised": self.stabilised(),
+            "sticks": [self.sticks.roll, self.sticks.pitch, self.sticks.yaw, self.sticks.throttle],
+            "ghosts": self.ghosts.iter().map(|g| {
+                let e = g.state().euler_rad();
+                serde_json::json!({
+                    "label": g.label,
+                    "roll": e.x, "pitch": e.y, "yaw": e.z,
+                    "r": g.state().rate_body_rad_s.z,
+                    "stopped": g.stopped,
+                })
+            }).collect::<Vec<_>>(),
         })
+    }
+}
+
+fn sample(t_s: f64, s: &State, out: &[MotorOutput]) -> Sample {
+    Sample {
+        t_s,
+        euler_rad: s.euler_rad().to_array(),
+        rate_rad_s: s.rate_body_rad_s.to_array(),
+        thrust_n: out.iter().map(|o| o.thrust_n).collect(),
+        j: out.iter().map(|o| o.j).collect(),
+        v_axial_m_s: out.iter().map(|o| o.v_axial_m_s).collect(),
+    }
+}
+
+fn push_sample(history: &mut VecDeque<Sample>, s: Sample) {
+    let cutoff = s.t_s - HISTORY_S;
+    history.push_back(s);
+    while history.front().is_some_and(|f| f.t_s < cutoff) {
+        history.pop_front();
+    }
+}
+
+fn push_trail(trail: &mut VecDeque<DVec3>, p: DVec3) {
+    trail.push_back(p);
+    while trail.len() > TRAIL_POINTS {
+        trail.pop_front();
     }
 }

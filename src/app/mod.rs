@@ -4,6 +4,7 @@
 pub mod camera;
 pub mod config;
 pub mod live;
+mod panels;
 pub mod render;
 pub mod scene;
 
@@ -51,6 +52,8 @@ struct Session {
     config: LiveConfig,
     camera: OrbitCamera,
     scene: SceneOptions,
+    #[serde(default)]
+    gains: crate::physics::control::Gains,
 }
 
 /// Frame-time figures (update plus paint), ms.
@@ -78,6 +81,12 @@ pub struct TiltlabApp {
     shared_fragment: Option<String>,
     /// Dropped files read so far: (name, contents).
     dropped: DroppedFiles,
+    /// The last tilt sweep shown.
+    sweep: Option<panels::SweepResult>,
+    /// PX4 parameters pasted for import.
+    px4_paste: String,
+    /// The on-screen sticks and whether a person is flying.
+    sticks: panels::StickInput,
 }
 
 impl TiltlabApp {
@@ -102,6 +111,9 @@ impl TiltlabApp {
             frames: 0,
             shared_fragment: None,
             dropped: Default::default(),
+            sweep: None,
+            px4_paste: String::new(),
+            sticks: Default::default(),
         };
         if options.restore {
             if let Some(session) = cc
@@ -155,6 +167,11 @@ impl TiltlabApp {
                 self.live = live;
                 self.camera = s.camera;
                 self.scene = s.scene;
+                if let Err(e) = self.live.set_gains(s.gains) {
+                    self.live.notice = Some(format!(
+                        "saved controller gains refused ({e}); defaults used"
+                    ));
+                }
             }
             Err(e) => {
                 self.live.notice = Some(format!(
@@ -162,6 +179,11 @@ impl TiltlabApp {
                 ))
             }
         }
+    }
+
+    /// Sets the PX4 paste box's text (the UI tests' way in; a person types or pastes).
+    pub fn px4_paste_for_test(&mut self, text: &str) {
+        self.px4_paste = text.to_owned();
     }
 
     /// The graphics backend in use (`vulkan`, `gl`, `browserwebgpu`, ...).
@@ -253,6 +275,9 @@ impl TiltlabApp {
             );
         });
 
+        egui::CollapsingHeader::new("Flight mode")
+            .default_open(true)
+            .show(ui, |ui| self.flight_ui(ui));
         ui.collapsing("Manoeuvres (paper, from trim)", |ui| {
             ui.horizontal_wrapped(|ui| {
                 for e in [
@@ -286,7 +311,16 @@ impl TiltlabApp {
             config = self.live.config.clone();
         }
 
+        let stabilised = self.live.stabilised();
         ui.collapsing("Motor speeds", |ui| {
+            if stabilised {
+                ui.label(
+                    RichText::new("The controller commands the motors now.")
+                        .small()
+                        .weak(),
+                );
+                ui.disable();
+            }
             if ui.button("Trim (hover level and still)").clicked() {
                 self.live.trim();
                 config = self.live.config.clone();
@@ -357,6 +391,8 @@ impl TiltlabApp {
             }
         }
         ui.collapsing("Control effectiveness", |ui| self.effectiveness_ui(ui));
+        ui.collapsing("Compare configurations", |ui| self.compare_ui(ui));
+        ui.collapsing("Tilt sweep", |ui| self.sweep_ui(ui));
         ui.collapsing("View", |ui| {
             ui.checkbox(&mut self.camera.follow, "follow the vehicle");
             ui.checkbox(&mut self.scene.show_drag_torque, "drag-torque vectors");
@@ -380,6 +416,8 @@ impl TiltlabApp {
                     Err(e) => self.live.notice = Some(e),
                 }
             }
+            ui.separator();
+            self.px4_ui(ui);
         });
         ui.separator();
         ui.label(RichText::new(format!("backend: {}", self.backend)).weak());
@@ -453,11 +491,18 @@ impl TiltlabApp {
         let n = self.live.vehicle().motors.len();
         let link = egui::Id::unique("tiltlab-plots");
         let height = ((ui.available_height() - 20.0) / 2.0).max(80.0);
-        let plot = |ui: &mut egui::Ui, p: TimePlot<'_>| p.show(ui, h, link, height);
+        let ghosts: Vec<(&str, &std::collections::VecDeque<live::Sample>)> = self
+            .live
+            .ghosts
+            .iter()
+            .map(|g| (g.label.as_str(), &g.history))
+            .collect();
+        let plot = |ui: &mut egui::Ui, p: TimePlot<'_>| p.show(ui, h, &[], link, height);
+        let plot_ghosts = |ui: &mut egui::Ui, p: TimePlot<'_>| p.show(ui, h, &ghosts, link, height);
         let motors = |unit: &str| (1..=n).map(|i| format!("M{i} {unit}")).collect::<Vec<_>>();
         let axes = |names: [&str; 3]| names.map(String::from).to_vec();
         ui.columns(2, |cols| {
-            plot(
+            plot_ghosts(
                 &mut cols[0],
                 TimePlot::new(
                     "angles",
@@ -466,7 +511,7 @@ impl TiltlabApp {
                     &|s, k| s.euler_rad[k],
                 ),
             );
-            plot(
+            plot_ghosts(
                 &mut cols[1],
                 TimePlot::new(
                     "rates",
@@ -674,6 +719,14 @@ impl TiltlabApp {
     }
 }
 
+/// Line colours by quantity (a ghost's line takes its quantity's colour, dashed).
+const PLOT_COLOURS: [Color32; 4] = [
+    Color32::from_rgb(230, 90, 80),
+    Color32::from_rgb(90, 170, 250),
+    Color32::from_rgb(110, 200, 110),
+    Color32::from_rgb(240, 180, 60),
+];
+
 /// One live plot: a line per name, value `k` of each history sample against time.
 struct TimePlot<'a> {
     id: &'static str,
@@ -698,10 +751,12 @@ impl<'a> TimePlot<'a> {
         }
     }
 
+    /// Draws the main history solid and each ghost's dashed, in the same colour per quantity.
     fn show(
         self,
         ui: &mut egui::Ui,
         history: &std::collections::VecDeque<live::Sample>,
+        ghosts: &[(&str, &std::collections::VecDeque<live::Sample>)],
         link: egui::Id,
         height: f32,
     ) {
@@ -721,7 +776,20 @@ impl<'a> TimePlot<'a> {
                         .step_by(stride)
                         .map(|s| [s.t_s, (self.value)(s, k)])
                         .collect();
-                    p.line(Line::new(name.clone(), PlotPoints::from(points)));
+                    let colour = PLOT_COLOURS[k % PLOT_COLOURS.len()];
+                    p.line(Line::new(name.clone(), PlotPoints::from(points)).color(colour));
+                    for (g, gh) in ghosts {
+                        let points: Vec<[f64; 2]> = gh
+                            .iter()
+                            .step_by(stride)
+                            .map(|s| [s.t_s, (self.value)(s, k)])
+                            .collect();
+                        p.line(
+                            Line::new(format!("{name} · {g}"), PlotPoints::from(points))
+                                .color(colour.gamma_multiply(0.7))
+                                .style(egui_plot::LineStyle::dashed_loose()),
+                        );
+                    }
                 }
             });
     }
@@ -752,7 +820,14 @@ fn fonts() -> egui::FontDefinitions {
     fonts
 }
 
-/// The frame's scene geometry (vehicle, grid, trail), shared by the app and the tests.
+/// Where ghost `i` is drawn beside the vehicle in side-by-side compare mode:
+/// alternately 0.9 m east and west, further out for each pair, m (NED).
+pub fn ghost_offset_nav_m(i: usize) -> glam::DVec3 {
+    let side = if i.is_multiple_of(2) { 1.0 } else { -1.0 };
+    glam::DVec3::new(0.0, side * 0.9 * (1 + i / 2) as f64, 0.0)
+}
+
+/// The frame's scene geometry (vehicle, ghosts, grid, trail), shared by the app and the tests.
 pub fn build_mesh(live: &LiveSim, opts: &SceneOptions) -> scene::Mesh {
     let mut mesh = scene::Mesh::default();
     let state = live.state();
@@ -764,6 +839,13 @@ pub fn build_mesh(live: &LiveSim, opts: &SceneOptions) -> scene::Mesh {
         opts,
         false,
     );
+    for (i, g) in live.ghosts.iter().enumerate() {
+        let mut s = *g.state();
+        if opts.ghosts_side_by_side {
+            s.position_nav_m += ghost_offset_nav_m(i);
+        }
+        scene::add_vehicle(&mut mesh, g.vehicle(), &s, g.motor_outputs(), opts, true);
+    }
     if opts.show_grid {
         let around = render_from_nav(state.position_nav_m);
         scene::add_grid(
@@ -790,6 +872,7 @@ impl eframe::App for TiltlabApp {
         let now = ui.input(|i| i.time);
         let wall_dt = self.last_time_s.map_or(0.0, |t| (now - t).max(0.0));
         self.last_time_s = Some(now);
+        self.read_sticks(ui.ctx());
         self.live.advance(wall_dt);
         if let Some(cpu) = frame.info().cpu_usage {
             self.frame_ms.push_back(cpu as f64 * 1e3);
@@ -823,6 +906,7 @@ impl eframe::App for TiltlabApp {
             config: self.live.config.clone(),
             camera: self.camera,
             scene: self.scene,
+            gains: self.live.gains.clone(),
         };
         eframe::set_value(storage, STORAGE_KEY, &session);
     }

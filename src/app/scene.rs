@@ -40,6 +40,7 @@ pub mod colors {
 
 /// What to draw, and the arrow scales.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct SceneOptions {
     /// Arrow length per newton of thrust, m/N.
     pub thrust_scale_m_per_n: f32,
@@ -51,6 +52,8 @@ pub struct SceneOptions {
     pub show_axes: bool,
     pub show_grid: bool,
     pub show_trail: bool,
+    /// Compare mode: ghosts beside the vehicle (true) or where they fly (false).
+    pub ghosts_side_by_side: bool,
 }
 
 impl Default for SceneOptions {
@@ -63,6 +66,7 @@ impl Default for SceneOptions {
             show_axes: true,
             show_grid: true,
             show_trail: true,
+            ghosts_side_by_side: true,
         }
     }
 }

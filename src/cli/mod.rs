@@ -448,27 +448,7 @@ fn sweep(preset: &str, tilt: &str, max_rpm: f64, json: bool) -> Result<(), Strin
     Ok(())
 }
 
-/// A scenario from PX4 parameters.
+/// `tiltlab px4 import`: the scenario of a PX4 parameter file.
 pub fn px4_import(text: &str) -> Result<Scenario, String> {
-    use tiltlab::physics::px4;
-    let params = px4::parse_params(text).map_err(|e| e.to_string())?;
-    let rotors = px4::rotors_from_params(&params).map_err(|e| e.to_string())?;
-    let prop = Propeller::apc_9x45mr();
-    let mut sc = experiments::scenario(Preset::Normal, Experiment::Hover, &prop);
-    sc.name = "px4-import".into();
-    sc.vehicle.motors = rotors
-        .iter()
-        .map(|r| {
-            let (bx, by, spin) = px4::tilt_and_spin(r);
-            tiltlab::physics::Motor {
-                position_body_m: r.position_m,
-                tilt_x_rad: bx,
-                tilt_y_rad: by,
-                spin,
-                propeller: prop.clone(),
-            }
-        })
-        .collect();
-    sc.vehicle.validate().map_err(|e| e.to_string())?;
-    Ok(sc)
+    tiltlab::physics::px4::scenario_from_params(text).map_err(|e| e.to_string())
 }

@@ -170,3 +170,30 @@ pub fn tilt_and_spin(r: &Px4Rotor) -> (f64, f64, Spin) {
     let spin = if r.km >= 0.0 { Spin::Ccw } else { Spin::Cw };
     (beta_x, beta_y, spin)
 }
+
+/// A scenario from a PX4 parameter file: the geometry and spins from PX4,
+/// the paper's Table 1 mass and inertia, the APC 9x4.5MR table, from trim.
+pub fn scenario_from_params(text: &str) -> Result<crate::physics::scenario::Scenario, ModelError> {
+    use crate::physics::experiments::{self, Experiment};
+    use crate::physics::presets::Preset;
+    let params = parse_params(text)?;
+    let rotors = rotors_from_params(&params)?;
+    let prop = crate::physics::Propeller::apc_9x45mr();
+    let mut sc = experiments::scenario(Preset::Normal, Experiment::Hover, &prop);
+    sc.name = "px4-import".into();
+    sc.vehicle.motors = rotors
+        .iter()
+        .map(|r| {
+            let (bx, by, spin) = tilt_and_spin(r);
+            crate::physics::Motor {
+                position_body_m: r.position_m,
+                tilt_x_rad: bx,
+                tilt_y_rad: by,
+                spin,
+                propeller: prop.clone(),
+            }
+        })
+        .collect();
+    sc.vehicle.validate()?;
+    Ok(sc)
+}

@@ -116,14 +116,16 @@ impl Calibration {
         let grams = match cols.as_slice() {
             ["throttle_pct", "thrust_n"] => false,
             ["throttle_pct", "thrust_g"] => true,
-            _ => return Err(data_err(
-                source,
-                hl,
-                format!(
+            _ => {
+                return Err(data_err(
+                    source,
+                    hl,
+                    format!(
                     "header must be `throttle_pct,thrust_n` or `throttle_pct,thrust_g`, got `{}`",
                     short(header)
                 ),
-            )),
+                ))
+            }
         };
         let thrust_col = if grams { "thrust_g" } else { "thrust_n" };
         let mut points: Vec<(f64, f64)> = Vec::new();
