@@ -64,6 +64,16 @@ impl WebHandle {
             .map_err(|e| JsValue::from_str(&e))
     }
 
+    /// Opens a share link's fragment (the page calls this on `hashchange`, so
+    /// a link pasted into the address bar opens even while paused); a
+    /// malformed one is refused with a notice and changes nothing.
+    #[wasm_bindgen(js_name = openFragment)]
+    pub fn open_fragment(&self, fragment: &str) -> Result<(), JsValue> {
+        let mut app = self.app()?;
+        app.open_fragment(fragment.strip_prefix('#').unwrap_or(fragment));
+        Ok(())
+    }
+
     /// `window.tiltlab.frameStats()` as a JSON string.
     #[wasm_bindgen(js_name = frameStats)]
     pub fn frame_stats(&self) -> Result<String, JsValue> {

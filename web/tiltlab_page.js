@@ -29,6 +29,10 @@ async function main() {
     firstFrameMs: null,
   };
   await handle.start(canvas);
+  // A share link pasted into the address bar changes only the fragment: open it.
+  window.addEventListener('hashchange', () => {
+    try { if (!handle.hasPanicked()) handle.openFragment(window.location.hash); } catch (e) { /* shown by the app */ }
+  });
   window.tiltlab.startedMs = performance.now() - t0;
   status.style.display = 'none';
   // First frame: poll until the app reports a drawn frame.

@@ -196,6 +196,8 @@ pub struct ConfigPatch {
     pub stabilised: Option<bool>,
     /// Stick positions `[roll, pitch, yaw, throttle]`, each in -1..=1.
     pub sticks: Option<[f64; 4]>,
+    /// `true`: back to rest at the origin (after the rest of the patch).
+    pub reset: Option<bool>,
 }
 
 impl ConfigPatch {

@@ -437,6 +437,9 @@ impl LiveSim {
                 throttle: st[3],
             };
         }
+        if patch.reset == Some(true) {
+            self.reset();
+        }
         if let Some(on) = patch.stabilised {
             self.set_stabilised(on)?;
         }

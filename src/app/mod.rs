@@ -79,6 +79,9 @@ pub struct TiltlabApp {
     /// The fragment last written to the page URL.
     #[allow(dead_code)]
     shared_fragment: Option<String>,
+    /// The URL fragment as last read back (a different one is a link to open).
+    #[allow(dead_code)]
+    seen_hash: Option<String>,
     /// Dropped files read so far: (name, contents).
     dropped: DroppedFiles,
     /// The last tilt sweep shown.
@@ -110,6 +113,7 @@ impl TiltlabApp {
             last_time_s: None,
             frames: 0,
             shared_fragment: None,
+            seen_hash: None,
             dropped: Default::default(),
             sweep: None,
             px4_paste: String::new(),
@@ -135,11 +139,9 @@ impl TiltlabApp {
     /// notice and the current configuration stays.
     pub fn open_fragment(&mut self, fragment: &str) {
         match LiveConfig::from_fragment(fragment) {
-            Ok(Some(config)) => match LiveSim::from_config(config) {
-                Ok(mut live) => {
-                    live.time_scale = self.live.time_scale;
-                    self.live = live;
-                }
+            Ok(Some(config)) if config == self.live.config => {}
+            Ok(Some(config)) => match self.live.set_config(config) {
+                Ok(()) => self.live.reset(),
                 Err(e) => self.live.notice = Some(format!("share link refused: {e}")),
             },
             Ok(None) => {}
@@ -673,9 +675,25 @@ impl TiltlabApp {
         }
     }
 
+    /// Keeps the page URL and the configuration in step: a fragment the app
+    /// did not write (a share link opened at start-up or pasted into the
+    /// address bar) is opened, or refused with a notice; then the URL is set
+    /// to the current configuration.
     #[cfg(target_arch = "wasm32")]
     fn update_fragment(&mut self) {
         use wasm_bindgen::JsValue;
+        let read_hash = || {
+            let h = web_sys::window()
+                .and_then(|w| w.location().hash().ok())
+                .unwrap_or_default();
+            h.strip_prefix('#').unwrap_or(&h).to_owned()
+        };
+        let hash = read_hash();
+        if !hash.is_empty() && self.seen_hash.as_deref() != Some(hash.as_str()) {
+            self.open_fragment(&hash);
+            // Whatever came of it, the URL shows the configuration now in use.
+            self.shared_fragment = None;
+        }
         let fragment = self.live.config.to_fragment();
         if self.shared_fragment.as_deref() != Some(fragment.as_str()) {
             if let Some(h) = web_sys::window().and_then(|w| w.history().ok()) {
@@ -683,6 +701,8 @@ impl TiltlabApp {
             }
             self.shared_fragment = Some(fragment);
         }
+        // As the browser holds it (it may re-encode what was written).
+        self.seen_hash = Some(read_hash());
     }
 
     /// Offers `text` as a download (browser) or writes it to the working directory (native).

@@ -155,3 +155,94 @@ test('frame budget figures are recorded', async () => {
   assert.ok(Number.isFinite(stats.median_ms) && Number.isFinite(stats.p95_ms));
   assert.ok(wasmSteps > 1e5, `wasm steps/s ${wasmSteps}`);
 });
+
+// Opens a page in the same browser context (same localStorage) and waits for its first frame.
+async function openPage(ctx, href) {
+  const p = await ctx.newPage();
+  p.on('pageerror', (e) => console.log('[page error]', e.message));
+  await p.goto(href);
+  await p.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
+  return p;
+}
+
+test('the stabilising controller holds the V-tail level from setConfig', async () => {
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', trim: true, reset: true, paused: false, time_scale: 1 }));
+  await page.evaluate(() => window.tiltlab.setConfig({ stabilised: true, sticks: [0, 0, 0, 0] }));
+  await page.waitForTimeout(2000);
+  const s = await page.evaluate(() => window.tiltlab.getState());
+  assert.equal(s.stabilised, true);
+  assert.ok(Math.abs(s.roll) < 0.01 && Math.abs(s.pitch) < 0.01, `roll ${s.roll} pitch ${s.pitch}`);
+  await page.evaluate(() => window.tiltlab.setConfig({ stabilised: false }));
+});
+
+test('an edited configuration survives a reload', async () => {
+  await page.evaluate(() => window.tiltlab.setConfig({ tilt_deg: [[0, 0], [12, 0], [0, 0], [-12, 0]] }));
+  await page.waitForTimeout(300);
+  await page.reload();
+  await page.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
+  const s = await page.evaluate(() => window.tiltlab.getState());
+  assert.deepEqual(s.tilt_deg[1], [12, 0]);
+  assert.deepEqual(s.tilt_deg[3], [-12, 0]);
+});
+
+// Pages that share storage live in one context of their own (the main page has its own).
+let shared;
+async function sharedContext() {
+  shared = shared || await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  return shared;
+}
+
+test('an edited configuration survives a crash of the page', async () => {
+  // Two cores and software rendering: the main page rests while others run.
+  await page.evaluate(() => window.tiltlab.setConfig({ paused: true }));
+  const ctx = await sharedContext();
+  const p = await openPage(ctx, url);
+  await p.evaluate(() => window.tiltlab.setConfig({ tilt_deg: [[0, 0], [17, 0], [0, 0], [-17, 0]] }));
+  // The app saves every 2 s; then the renderer process is killed outright (no unload handlers run).
+  await p.waitForTimeout(2600);
+  const cdp = await ctx.newCDPSession(p);
+  const crashed = new Promise((resolve) => p.once('crash', () => resolve(true)));
+  cdp.send('Page.crash').catch(() => {});
+  const didCrash = await Promise.race([crashed, new Promise((r) => setTimeout(() => r(false), 10000))]);
+  assert.ok(didCrash, 'the page did not crash');
+  await Promise.race([p.close().catch(() => {}), new Promise((r) => setTimeout(r, 5000))]);
+  // A fresh tab at the bare address (no fragment): the session comes back from storage.
+  const q = await openPage(ctx, url);
+  const s = await q.evaluate(() => window.tiltlab.getState());
+  assert.deepEqual(s.tilt_deg[1], [17, 0], JSON.stringify(s.tilt_deg));
+  await q.close();
+});
+
+test('a share link opens its configuration; a malformed one is refused and changes nothing', async () => {
+  const ctx = await sharedContext();
+  const p = await openPage(ctx, url);
+  await p.evaluate(() => window.tiltlab.setConfig({ tilt_deg: [[0, 0], [22, 0], [0, 0], [-22, 0]] }));
+  // The address bar follows the configuration from the next frame on.
+  await p.waitForFunction(() => decodeURIComponent(window.location.hash).includes('[22.0,0.0]'), null, { timeout: 10000 });
+  const link = p.url();
+  assert.match(link, /#config=/);
+  await p.evaluate(() => window.tiltlab.setConfig({ paused: true }));
+  // The link in another tab of a fresh browser context (no saved session) opens the configuration.
+  const fresh = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const shared = await openPage(fresh, link);
+  const s = await shared.evaluate(() => window.tiltlab.getState());
+  assert.deepEqual(s.tilt_deg[1], [22, 0]);
+  await fresh.close();
+  await p.evaluate(() => window.tiltlab.setConfig({ paused: false }));
+  // A malformed link pasted into the address bar (same document, only the fragment changes).
+  const before = await p.evaluate(() => window.tiltlab.getState());
+  await p.evaluate(() => { window.location.hash = 'config=%7B%22preset%22%3A%22vtail%22%2C%22mass_kg%22%3A-1'; });
+  await p.waitForFunction(() => (window.tiltlab.getState().notice || '').includes('share link'), null, { timeout: 10000 });
+  const after = await p.evaluate(() => window.tiltlab.getState());
+  assert.deepEqual(after.tilt_deg, before.tilt_deg);
+  assert.equal(after.mass_kg, before.mass_kg);
+  // The address bar shows the configuration in use again.
+  await p.waitForFunction(() => decodeURIComponent(window.location.hash).includes('[22.0,0.0]'), null, { timeout: 10000 });
+  // A hostile fragment on a fresh load is refused the same way.
+  const hostile = await openPage(ctx, `${url}#config=${'%ZZ'.repeat(10)}`);
+  const h = await hostile.evaluate(() => window.tiltlab.getState());
+  assert.match(h.notice || '', /share link/);
+  assert.deepEqual(h.tilt_deg[1], [22, 0], 'the saved session stays');
+  await hostile.close();
+  await p.close();
+});
