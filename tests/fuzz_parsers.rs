@@ -12,9 +12,60 @@ use proptest::prelude::*;
 use tiltlab::physics::per3::parse_per3;
 use tiltlab::physics::propeller::PropellerTable;
 use tiltlab::physics::px4::{parse_params, rotors_from_params};
+use tiltlab::physics::replay::{self, Calibration, Corrections, FlightLog};
 use tiltlab::physics::scenario::ScenarioFile;
 
 const SCENARIO: &str = include_str!("../scenarios/issue_example.toml");
+const CONTROLLED: &str = include_str!("../scenarios/vtail_controlled.toml");
+const BENCH: &str = include_str!("../assets/validation/bench.csv");
+const VALIDATION_SCENARIO: &str = include_str!("../assets/validation/vtail.toml");
+
+/// The shipped exact log cut to its first 25 lines (short to replay).
+fn short_log() -> String {
+    include_str!("../assets/validation/log_exact.csv")
+        .lines()
+        .take(25)
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Parses a log and a bench table; where both are accepted, replays the
+/// log through the V-tail (errors, never a panic or a NaN in the result).
+fn log_and_bench(log: &str, bench: &str) {
+    let log = FlightLog::from_csv(log, "fuzz-log.csv");
+    let cal = Calibration::from_csv(bench, "fuzz-bench.csv");
+    if let Err(e) = &log {
+        named(&e.to_string());
+    }
+    if let Err(e) = &cal {
+        named(&e.to_string());
+    }
+    if let (Ok(log), Ok(cal)) = (log, cal) {
+        if log.rows.last().unwrap().t_s - log.rows[0].t_s > 1.0 {
+            return;
+        }
+        let sc = ScenarioFile::from_toml(VALIDATION_SCENARIO)
+            .unwrap()
+            .to_scenario(None)
+            .unwrap();
+        match replay::replay(&log, &sc, Some(&cal), &Corrections::default()) {
+            Ok((rows, summary)) => {
+                assert!(!rows.is_empty());
+                for d in [
+                    summary.max_divergence_roll_rad,
+                    summary.max_divergence_pitch_rad,
+                    summary.max_divergence_yaw_rad,
+                ]
+                .into_iter()
+                .flatten()
+                {
+                    assert!(d.is_finite(), "{summary:?}");
+                }
+            }
+            Err(e) => named(&e.to_string()),
+        }
+    }
+}
 const PER3: &str = include_str!("../assets/propellers/source/APC_PER3_9x45MR_v2022.dat");
 
 /// PROPTEST_CASES when set, else `ci_default` (the PER3 file is 158 kB, so its
@@ -133,6 +184,39 @@ proptest! {
         let d = dup % lines.len();
         doubled.insert(d, lines[d]);
         scenario(&doubled.join("\n"));
+    }
+
+    #[test]
+    fn controlled_scenario_with_hostile_numbers(k in 0usize..80, v in proptest::sample::select(NASTY)) {
+        scenario(&swap_number(CONTROLLED, k, v));
+    }
+
+    #[test]
+    fn flight_logs_and_bench_tables_with_hostile_numbers(k in 0usize..250, v in proptest::sample::select(NASTY), b in 0usize..25, w in proptest::sample::select(NASTY), cut in 0usize..3000) {
+        let log = swap_number(&short_log(), k, v);
+        let cut = (0..=cut.min(log.len())).rev().find(|c| log.is_char_boundary(*c)).unwrap_or(0);
+        log_and_bench(&log, &swap_number(BENCH, b, w));
+        log_and_bench(&log[..cut], BENCH);
+    }
+
+    #[test]
+    fn flight_logs_built_from_hostile_parts(
+        header in proptest::collection::vec(proptest::sample::select(&["t_s", "rpm_1", "rpm_2", "rpm_3", "rpm_4", "pwm_1_us", "throttle_1_pct", "roll_rad", "yaw_rad", "t_s", "", "x"][..]), 0..8),
+        rows in proptest::collection::vec(proptest::collection::vec(proptest::sample::select(NASTY), 0..8), 0..6),
+    ) {
+        let mut text = header.join(",");
+        text.push('\n');
+        for r in rows {
+            text.push_str(&r.join(","));
+            text.push('\n');
+        }
+        log_and_bench(&text, &text);
+    }
+
+    #[test]
+    fn flight_log_random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
+        let text = String::from_utf8_lossy(&bytes);
+        log_and_bench(&text, &text);
     }
 
     #[test]

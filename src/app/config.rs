@@ -8,7 +8,7 @@ use crate::physics::presets::{
     Preset, ARM_M, INERTIA_KG_M2, MASS_KG, MOTOR_LAYOUT, ROTOR_INERTIA_KG_M2,
 };
 use crate::physics::propeller::Propeller;
-use crate::physics::vehicle::{Motor, Options, Spin, Vehicle, MAX_TILT_DEG};
+use crate::physics::vehicle::{Environment, Motor, Options, Spin, Vehicle, MAX_TILT_DEG};
 use crate::physics::ModelError;
 
 /// One motor's settings.
@@ -36,6 +36,28 @@ pub struct LiveConfig {
     /// Common speed command, rpm.
     pub base_rpm: f64,
     pub motors: Vec<MotorConfig>,
+    /// Effects beyond the paper (all off in the presets).
+    #[serde(default, skip_serializing_if = "OptionsConfig::is_off")]
+    pub options: OptionsConfig,
+}
+
+/// The options beyond the paper as the app edits them (physics::vehicle::Options
+/// plus the steady wind); each is documented with its equation in the README.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OptionsConfig {
+    pub motor_time_constant_s: f64,
+    pub drag_linear_n_per_m_s: f64,
+    pub drag_quadratic_n_per_m2_s2: f64,
+    pub rotor_drag_n_per_m_s_per_rev_s: f64,
+    /// Steady wind in navigation axes (NED), m/s.
+    pub wind_nav_m_s: [f64; 3],
+}
+
+impl OptionsConfig {
+    pub fn is_off(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 impl LiveConfig {
@@ -57,6 +79,7 @@ impl LiveConfig {
                     delta_rpm: 0.0,
                 })
                 .collect(),
+            options: OptionsConfig::default(),
         }
     }
 
@@ -166,10 +189,33 @@ impl LiveConfig {
             inertia_kg_m2: glam::DVec3::from_array(self.inertia_kg_m2),
             rotor_inertia_kg_m2: ROTOR_INERTIA_KG_M2,
             motors,
-            options: Options::default(),
+            options: Options {
+                motor_time_constant_s: self.options.motor_time_constant_s,
+                drag_linear_n_per_m_s: self.options.drag_linear_n_per_m_s,
+                drag_quadratic_n_per_m2_s2: self.options.drag_quadratic_n_per_m2_s2,
+                rotor_drag_n_per_m_s_per_rev_s: self.options.rotor_drag_n_per_m_s_per_rev_s,
+            },
         };
         v.validate()?;
         Ok(v)
+    }
+
+    /// The environment: standard air and gravity, and the wind option (checked).
+    pub fn to_environment(&self) -> Result<Environment, ModelError> {
+        let env = Environment {
+            wind_nav_m_s: glam::DVec3::from_array(self.options.wind_nav_m_s),
+            ..Environment::default()
+        };
+        env.validate()?;
+        for (k, w) in self.options.wind_nav_m_s.iter().enumerate() {
+            if w.abs() > 100.0 {
+                return Err(ModelError::invalid(
+                    format!("options.wind_nav_m_s[{k}]"),
+                    format!("must be within +-100 m/s, got {w}"),
+                ));
+            }
+        }
+        Ok(env)
     }
 }
 
@@ -196,6 +242,8 @@ pub struct ConfigPatch {
     pub stabilised: Option<bool>,
     /// Stick positions `[roll, pitch, yaw, throttle]`, each in -1..=1.
     pub sticks: Option<[f64; 4]>,
+    /// Options beyond the paper (replaces them all).
+    pub options: Option<OptionsConfig>,
     /// `true`: back to rest at the origin (after the rest of the patch).
     pub reset: Option<bool>,
 }
@@ -265,6 +313,10 @@ impl ConfigPatch {
         }
         if let Some(a) = self.arm_m {
             config.arm_m = a;
+        }
+        if let Some(o) = &self.options {
+            config.options = o.clone();
+            config.to_environment().map_err(|e| e.to_string())?;
         }
         if self.tilt_deg.is_some() || self.spin.is_some() {
             config.classify();
@@ -383,6 +435,14 @@ impl LiveConfig {
             c.tilt_deg = m.tilt_deg();
             c.spin = m.spin.as_str().into();
         }
+        let o = &v.options;
+        config.options = OptionsConfig {
+            motor_time_constant_s: o.motor_time_constant_s,
+            drag_linear_n_per_m_s: o.drag_linear_n_per_m_s,
+            drag_quadratic_n_per_m2_s2: o.drag_quadratic_n_per_m2_s2,
+            rotor_drag_n_per_m_s_per_rev_s: o.rotor_drag_n_per_m_s_per_rev_s,
+            wind_nav_m_s: sc.environment.wind_nav_m_s.to_array(),
+        };
         match &sc.run.base_rpm {
             crate::physics::scenario::BaseRpm::Values(r) => config.set_rpm_commands(r),
             crate::physics::scenario::BaseRpm::Trim => {

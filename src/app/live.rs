@@ -134,8 +134,8 @@ impl LiveSim {
     /// Starts from a saved configuration (checked).
     pub fn from_config(config: LiveConfig) -> Result<Self, String> {
         let vehicle = config.to_vehicle().map_err(|e| e.to_string())?;
-        let sim =
-            Simulator::new(vehicle, Environment::default(), DT_S).map_err(|e| e.to_string())?;
+        let env = config.to_environment().map_err(|e| e.to_string())?;
+        let sim = Simulator::new(vehicle, env, DT_S).map_err(|e| e.to_string())?;
         let mut s = Self {
             config,
             paused: false,
@@ -234,7 +234,14 @@ impl LiveSim {
     /// A configuration the model refuses leaves the current one in place.
     pub fn set_config(&mut self, config: LiveConfig) -> Result<(), String> {
         let vehicle = config.to_vehicle().map_err(|e| e.to_string())?;
+        let env = config.to_environment().map_err(|e| e.to_string())?;
         self.sim.set_vehicle(vehicle).map_err(|e| e.to_string())?;
+        if env != *self.sim.environment() {
+            self.sim.set_environment(env).map_err(|e| e.to_string())?;
+            for g in &mut self.ghosts {
+                let _ = g.sim.set_environment(env);
+            }
+        }
         self.config = config;
         self.trim_rpm = trim(self.sim.vehicle(), self.sim.environment())
             .ok()

@@ -385,6 +385,58 @@ impl TiltlabApp {
             changed |= ui
                 .add(egui::Slider::new(&mut config.arm_m, 0.05..=0.5).text("arm m"))
                 .changed();
+            egui::CollapsingHeader::new("Options beyond the paper (off in the presets)")
+                .id_salt("options")
+                .show(ui, |ui| {
+                    let o = &mut config.options;
+                    let mut slider = |ui: &mut egui::Ui,
+                                      v: &mut f64,
+                                      r: std::ops::RangeInclusive<f64>,
+                                      text: &str,
+                                      hint: &str| {
+                        changed |= ui
+                            .add(egui::Slider::new(v, r).text(text))
+                            .on_hover_text(hint)
+                            .changed();
+                    };
+                    slider(
+                        ui,
+                        &mut o.motor_time_constant_s,
+                        0.0..=0.2,
+                        "motor lag τ s",
+                        "first-order lag: d(rpm)/dt = (command - rpm) / τ",
+                    );
+                    slider(
+                        ui,
+                        &mut o.drag_linear_n_per_m_s,
+                        0.0..=1.0,
+                        "body drag N/(m/s)",
+                        "F = -(k1 + k2 |v|) v on the body airspeed v",
+                    );
+                    slider(
+                        ui,
+                        &mut o.drag_quadratic_n_per_m2_s2,
+                        0.0..=0.2,
+                        "body drag N/(m/s)²",
+                        "F = -(k1 + k2 |v|) v on the body airspeed v",
+                    );
+                    slider(
+                        ui,
+                        &mut o.rotor_drag_n_per_m_s_per_rev_s,
+                        0.0..=0.005,
+                        "rotor drag N/(m/s)/(rev/s)",
+                        "each rotor: F = -c n v⊥ at its hub, v⊥ the airspeed across its axis",
+                    );
+                    for (k, axis) in ["north", "east", "down"].iter().enumerate() {
+                        slider(
+                            ui,
+                            &mut o.wind_nav_m_s[k],
+                            -10.0..=10.0,
+                            &format!("wind {axis} m/s"),
+                            "steady wind; J uses the airspeed, not the ground speed",
+                        );
+                    }
+                });
         });
         if changed {
             config.classify();

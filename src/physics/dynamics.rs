@@ -109,6 +109,8 @@ pub(crate) struct MotorModel {
     pub torque_factor: f64,
     /// I_mot s 2 pi: the rotor's angular momentum is `h = h_factor n d`.
     pub h_factor: f64,
+    /// Hub position, body, m (for rotor drag).
+    pub position_body_m: DVec3,
     pub prop: PropModel,
 }
 
@@ -142,6 +144,7 @@ pub(crate) struct Model {
     pub wind_nav_m_s: DVec3,
     pub drag_linear: f64,
     pub drag_quadratic: f64,
+    pub rotor_drag: f64,
 }
 
 /// The held inputs of one step.
@@ -181,6 +184,7 @@ impl Model {
                     thrust_factor: rho * d4,
                     torque_factor: rho * d4 * dia / TAU,
                     h_factor: vehicle.rotor_inertia_kg_m2 * m.spin.sign() * TAU,
+                    position_body_m: m.position_body_m,
                     prop: match &m.propeller.kind {
                         PropellerKind::Table(t) => PropModel::Table(t.clone()),
                         PropellerKind::Constant { ct, cp } => {
@@ -199,6 +203,7 @@ impl Model {
             wind_nav_m_s: env.wind_nav_m_s,
             drag_linear: vehicle.options.drag_linear_n_per_m_s,
             drag_quadratic: vehicle.options.drag_quadratic_n_per_m2_s2,
+            rotor_drag: vehicle.options.rotor_drag_n_per_m_s_per_rev_s,
         }
     }
 
@@ -306,6 +311,14 @@ impl Model {
             force += thrust * m.dir_body;
             // r x (F d) - s Q d; the gyroscopic term is added once for all rotors below.
             moment += thrust * m.r_cross_d - (m.spin_sign * torque) * m.dir_body;
+            if self.rotor_drag != 0.0 {
+                // Rotor drag: -c n v_perp at the hub, v the hub's airspeed (option, off in the paper).
+                let v_hub = air_body_m_s + rate_body_rad_s.cross(m.position_body_m);
+                let v_perp = v_hub - v_hub.dot(m.dir_body) * m.dir_body;
+                let f = (-self.rotor_drag * h.rpm / 60.0) * v_perp;
+                force += f;
+                moment += m.position_body_m.cross(f);
+            }
             if let (true, Some(out)) = (RECORD, outputs.get_mut(i)) {
                 *out = MotorOutput {
                     rpm: h.rpm,

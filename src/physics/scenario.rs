@@ -126,6 +126,8 @@ pub struct OptionsFile {
     pub drag_linear_n_per_m_s: f64,
     #[serde(default)]
     pub drag_quadratic_n_per_m2_s2: f64,
+    #[serde(default)]
+    pub rotor_drag_n_per_m_s_per_rev_s: f64,
 }
 
 impl OptionsFile {
@@ -524,6 +526,7 @@ impl ScenarioFile {
                 motor_time_constant_s: self.options.motor_time_constant_s,
                 drag_linear_n_per_m_s: self.options.drag_linear_n_per_m_s,
                 drag_quadratic_n_per_m2_s2: self.options.drag_quadratic_n_per_m2_s2,
+                rotor_drag_n_per_m_s_per_rev_s: self.options.rotor_drag_n_per_m_s_per_rev_s,
             },
         };
         vehicle.validate()?;
@@ -774,6 +777,7 @@ impl Scenario {
                 motor_time_constant_s: o.motor_time_constant_s,
                 drag_linear_n_per_m_s: o.drag_linear_n_per_m_s,
                 drag_quadratic_n_per_m2_s2: o.drag_quadratic_n_per_m2_s2,
+                rotor_drag_n_per_m_s_per_rev_s: o.rotor_drag_n_per_m_s_per_rev_s,
             },
             initial,
             controller: self.controller.clone(),

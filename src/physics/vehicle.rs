@@ -107,6 +107,10 @@ pub struct Options {
     pub drag_linear_n_per_m_s: f64,
     /// Quadratic body drag coefficient, N per (m/s)^2.
     pub drag_quadratic_n_per_m2_s2: f64,
+    /// Rotor drag (the in-plane "H-force" of a rotor in edgewise flow): each
+    /// motor adds `-c n v_perp` at its hub, with `n` its speed in rev/s and
+    /// `v_perp` the hub's airspeed across the rotor axis; N per (m/s) per (rev/s).
+    pub rotor_drag_n_per_m_s_per_rev_s: f64,
 }
 
 /// The rigid body and its motors.
@@ -181,6 +185,10 @@ impl Vehicle {
             (
                 "options.drag_quadratic_n_per_m2_s2",
                 o.drag_quadratic_n_per_m2_s2,
+            ),
+            (
+                "options.rotor_drag_n_per_m_s_per_rev_s",
+                o.rotor_drag_n_per_m_s_per_rev_s,
             ),
         ] {
             if !(finite(name, v)? >= 0.0) {
