@@ -202,3 +202,100 @@ fn pasted_px4_parameters_replace_the_configuration_or_are_refused() {
         .unwrap_or("")
         .starts_with("PX4 parameters:"));
 }
+
+/// A file dropped onto the window, as the native integration hands it over.
+#[derive(Debug)]
+struct Dropped {
+    path: std::path::PathBuf,
+    bytes: Vec<u8>,
+}
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.path
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        Ok(self.bytes.clone())
+    }
+}
+
+fn drop_file(h: &mut Harness<'static, TiltlabApp>, name: &str, bytes: &[u8]) {
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped {
+            path: name.into(),
+            bytes: bytes.to_vec(),
+        }));
+    h.step();
+}
+
+#[test]
+fn dropped_flight_log_and_bench_table_replay_in_the_app() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Validation replay (flight log)").click();
+    h.step();
+    // A CSV that is neither is refused with a message.
+    drop_file(&mut h, "notes.csv", b"a,b\n1,2\n");
+    let notice = h.state().live.notice.clone().unwrap_or_default();
+    assert!(notice.starts_with("notes.csv:"), "{notice}");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/validation");
+    drop_file(
+        &mut h,
+        "log_exact.csv",
+        &std::fs::read(dir.join("log_exact.csv")).unwrap(),
+    );
+    drop_file(
+        &mut h,
+        "bench.csv",
+        &std::fs::read(dir.join("bench.csv")).unwrap(),
+    );
+    h.get_by_label_contains("log: log_exact.csv (601 rows, 4 motors)");
+    h.get_by_label("Replay").click_accesskit();
+    h.step();
+    h.step();
+    // The app's V-tail is the model the example was generated with: zero divergence.
+    let s = &h
+        .state()
+        .validation
+        .result
+        .as_ref()
+        .unwrap()
+        .as_ref()
+        .unwrap()
+        .summary;
+    assert!(s.max_divergence_roll_rad.unwrap() < 1e-9, "{s:?}");
+    h.get_by_label("roll: 0.0000 rad at 0.00 s");
+    // The example button loads the mismatched log; the paper-style corrections recover it.
+    h.get_by_label_contains("Load the example")
+        .click_accesskit();
+    h.step();
+    h.state_mut().run_validation();
+    let d = h
+        .state()
+        .validation
+        .result
+        .as_ref()
+        .unwrap()
+        .as_ref()
+        .unwrap()
+        .summary
+        .max_divergence_roll_rad
+        .unwrap();
+    assert!(d > 0.1, "{d}");
+    h.state_mut().validation.motor_rpm_scale = [1.0, 1.045, 1.0, 1.0];
+    h.state_mut().validation.arm_delta_mm = [3.0; 4];
+    h.state_mut().run_validation();
+    let d = h
+        .state()
+        .validation
+        .result
+        .as_ref()
+        .unwrap()
+        .as_ref()
+        .unwrap()
+        .summary
+        .max_divergence_roll_rad
+        .unwrap();
+    assert!(d < 1e-9, "{d}");
+}

@@ -90,6 +90,8 @@ pub struct TiltlabApp {
     px4_paste: String,
     /// The on-screen sticks and whether a person is flying.
     sticks: panels::StickInput,
+    /// The validation replay's inputs and result.
+    pub validation: panels::Validation,
 }
 
 impl TiltlabApp {
@@ -118,6 +120,7 @@ impl TiltlabApp {
             sweep: None,
             px4_paste: String::new(),
             sticks: Default::default(),
+            validation: Default::default(),
         };
         if options.restore {
             if let Some(session) = cc
@@ -447,6 +450,9 @@ impl TiltlabApp {
         ui.collapsing("Control effectiveness", |ui| self.effectiveness_ui(ui));
         ui.collapsing("Compare configurations", |ui| self.compare_ui(ui));
         ui.collapsing("Tilt sweep", |ui| self.sweep_ui(ui));
+        ui.collapsing("Validation replay (flight log)", |ui| {
+            self.validation_ui(ui)
+        });
         ui.collapsing("View", |ui| {
             ui.checkbox(&mut self.camera.follow, "follow the vehicle");
             ui.checkbox(&mut self.scene.show_drag_torque, "drag-torque vectors");
@@ -721,6 +727,9 @@ impl TiltlabApp {
                 .map_err(|e| e.to_string())
                 .and_then(|b| String::from_utf8(b).map_err(|_| "not UTF-8 text".to_owned()))
             {
+                Ok(text) if name.to_ascii_lowercase().ends_with(".csv") => {
+                    self.open_dropped_csv(&name, &text)
+                }
                 Ok(text) => self.open_scenario_text(&name, &text),
                 Err(e) => self.live.notice = Some(format!("{name}: {e}")),
             }
@@ -792,7 +801,7 @@ impl TiltlabApp {
 }
 
 /// Line colours by quantity (a ghost's line takes its quantity's colour, dashed).
-const PLOT_COLOURS: [Color32; 4] = [
+pub(crate) const PLOT_COLOURS: [Color32; 4] = [
     Color32::from_rgb(230, 90, 80),
     Color32::from_rgb(90, 170, 250),
     Color32::from_rgb(110, 200, 110),
@@ -832,8 +841,9 @@ impl<'a> TimePlot<'a> {
         link: egui::Id,
         height: f32,
     ) {
-        // At most about 800 points a line: plenty for a plot a few hundred pixels wide.
-        let stride = history.len().div_ceil(800).max(1);
+        // At most about 400 points a line: one per pixel or more for a plot a third of the
+        // window wide, and half the tessellation of 800 (the frame budget on software GL).
+        let stride = history.len().div_ceil(400).max(1);
         Plot::new(self.id)
             .height(height)
             .include_y(-self.y_half_range)
