@@ -59,9 +59,9 @@ impl WebHandle {
     #[wasm_bindgen(js_name = setConfig)]
     pub fn set_config(&self, json: &str) -> Result<(), JsValue> {
         let mut app = self.app()?;
-        app.live
-            .apply_patch_json(json)
-            .map_err(|e| JsValue::from_str(&e))
+        let result = app.live.apply_patch_json(json);
+        app.request_repaint();
+        result.map_err(|e| JsValue::from_str(&e))
     }
 
     /// Opens a share link's fragment (the page calls this on `hashchange`, so
@@ -71,6 +71,7 @@ impl WebHandle {
     pub fn open_fragment(&self, fragment: &str) -> Result<(), JsValue> {
         let mut app = self.app()?;
         app.open_fragment(fragment.strip_prefix('#').unwrap_or(fragment));
+        app.request_repaint();
         Ok(())
     }
 
@@ -94,6 +95,7 @@ impl WebHandle {
             })?;
         let mut app = self.app()?;
         app.live.start_manoeuvre(e);
+        app.request_repaint();
         Ok(())
     }
 

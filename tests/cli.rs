@@ -311,3 +311,33 @@ fn longrun_under_the_controller_completes_every_preset() {
         assert!(r["max_lean_rad"].as_f64().unwrap() < 0.02, "{r}");
     }
 }
+
+#[test]
+fn a_controlled_scenario_is_bit_identical_twice() {
+    let a = tmp("ctl_a.csv");
+    let b = tmp("ctl_b.csv");
+    for out in [&a, &b] {
+        let st = bin()
+            .args([
+                "run",
+                "scenarios/vtail_controlled.toml",
+                "--every",
+                "10",
+                "--csv",
+            ])
+            .arg(out)
+            .status()
+            .unwrap();
+        assert!(st.success());
+    }
+    let text = std::fs::read_to_string(&a).unwrap();
+    assert!(
+        text == std::fs::read_to_string(&b).unwrap(),
+        "two controlled runs differ"
+    );
+    assert_eq!(
+        text.lines().count(),
+        1 + 801,
+        "header + 8 s at every 10th step"
+    );
+}

@@ -92,6 +92,8 @@ pub struct TiltlabApp {
     sticks: panels::StickInput,
     /// The validation replay's inputs and result.
     pub validation: panels::Validation,
+    /// To wake the app up after a change from outside (the embedding API).
+    ctx: egui::Context,
 }
 
 impl TiltlabApp {
@@ -121,6 +123,7 @@ impl TiltlabApp {
             px4_paste: String::new(),
             sticks: Default::default(),
             validation: Default::default(),
+            ctx: cc.egui_ctx.clone(),
         };
         if options.restore {
             if let Some(session) = cc
@@ -184,6 +187,12 @@ impl TiltlabApp {
                 ))
             }
         }
+    }
+
+    /// Asks for a new frame (after the embedding API changed something while
+    /// the app was idle, e.g. paused).
+    pub fn request_repaint(&self) {
+        self.ctx.request_repaint();
     }
 
     /// Sets the PX4 paste box's text (the UI tests' way in; a person types or pastes).

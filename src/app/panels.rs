@@ -447,16 +447,22 @@ fn stick_pad(
 /// pitch down and throttle up), with a small dead zone.
 #[cfg(target_arch = "wasm32")]
 fn gamepad_sticks() -> Option<Sticks> {
-    use wasm_bindgen::JsCast;
+    use wasm_bindgen::JsValue;
+    // Read through Reflect, so that anything the browser (or a test) hands
+    // back is checked rather than trusted to be a Gamepad.
+    let get = |o: &JsValue, k: &str| js_sys::Reflect::get(o, &JsValue::from_str(k)).ok();
     let pads = web_sys::window()?.navigator().get_gamepads().ok()?;
     for pad in pads.iter() {
-        let Ok(pad) = pad.dyn_into::<web_sys::Gamepad>() else {
-            continue;
-        };
-        if !pad.connected() {
+        if !pad.is_object() || get(&pad, "connected").and_then(|c| c.as_bool()) != Some(true) {
             continue;
         }
-        let axes = pad.axes();
+        let Some(axes) = get(&pad, "axes").filter(js_sys::Array::is_array) else {
+            continue;
+        };
+        let axes = js_sys::Array::from(&axes);
+        if axes.length() < 4 {
+            continue;
+        }
         let a = |k: u32| {
             let v = axes.get(k).as_f64().unwrap_or(0.0);
             if v.is_finite() && v.abs() > 0.06 {
@@ -465,9 +471,6 @@ fn gamepad_sticks() -> Option<Sticks> {
                 0.0
             }
         };
-        if axes.length() < 4 {
-            continue;
-        }
         return Some(Sticks {
             yaw: a(0),
             throttle: -a(1),

@@ -177,7 +177,8 @@ test('the stabilising controller holds the V-tail level from setConfig', async (
 
 test('an edited configuration survives a reload', async () => {
   await page.evaluate(() => window.tiltlab.setConfig({ tilt_deg: [[0, 0], [12, 0], [0, 0], [-12, 0]] }));
-  await page.waitForTimeout(300);
+  // The address bar holds the configuration from the next frame on.
+  await page.waitForFunction(() => decodeURIComponent(window.location.hash).includes('[12.0,0.0]'), null, { timeout: 10000 });
   await page.reload();
   await page.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
   const s = await page.evaluate(() => window.tiltlab.getState());
@@ -245,4 +246,24 @@ test('a share link opens its configuration; a malformed one is refused and chang
   assert.deepEqual(h.tilt_deg[1], [22, 0], 'the saved session stays');
   await hostile.close();
   await p.close();
+});
+
+test('a gamepad flies the stabilised V-tail (right stick rolls)', async () => {
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', trim: true, reset: true, paused: false, time_scale: 1, stabilised: true, sticks: [0, 0, 0, 0] }));
+  // A standard-mapping pad with the right stick pushed half right; the app reads it every frame.
+  await page.evaluate(() => {
+    navigator.getGamepads = () => [null, { connected: true, id: 'test pad', mapping: 'standard', axes: [0, 0, 0.5, 0], buttons: [] }];
+  });
+  await page.waitForTimeout(1500);
+  const s = await page.evaluate(() => window.tiltlab.getState());
+  assert.equal(s.sticks[0], 0.5, JSON.stringify(s.sticks));
+  // Half stick asks for half the 30 deg tilt limit.
+  assert.ok(Math.abs(s.roll - 15 * Math.PI / 180) < 0.03, `roll ${s.roll}`);
+  // Unplugged: the stick centres and the vehicle levels.
+  await page.evaluate(() => { navigator.getGamepads = () => []; });
+  await page.waitForTimeout(1500);
+  const t = await page.evaluate(() => window.tiltlab.getState());
+  assert.equal(t.sticks[0], 0);
+  assert.ok(Math.abs(t.roll) < 0.02, `roll ${t.roll}`);
+  await page.evaluate(() => window.tiltlab.setConfig({ stabilised: false }));
 });
