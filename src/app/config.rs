@@ -242,6 +242,8 @@ pub struct ConfigPatch {
     pub stabilised: Option<bool>,
     /// Stick positions `[roll, pitch, yaw, throttle]`, each in -1..=1.
     pub sticks: Option<[f64; 4]>,
+    /// Presets to fly beside this configuration (compare mode; replaces the ghosts, at most 2).
+    pub compare: Option<Vec<String>>,
     /// Options beyond the paper (replaces them all).
     pub options: Option<OptionsConfig>,
     /// `true`: back to rest at the origin (after the rest of the patch).

@@ -444,6 +444,22 @@ impl LiveSim {
                 throttle: st[3],
             };
         }
+        if let Some(keys) = &patch.compare {
+            let mut presets = Vec::new();
+            for (i, k) in keys.iter().enumerate() {
+                let p = Preset::from_key(k).ok_or_else(|| {
+                    format!("compare[{i}]: unknown preset \"{k}\" (normal, dihedral, vtail)")
+                })?;
+                presets.push(p);
+            }
+            if presets.len() > MAX_GHOSTS {
+                return Err(format!("compare: at most {MAX_GHOSTS} presets, got {}", presets.len()));
+            }
+            self.ghosts.clear();
+            for p in presets {
+                self.add_ghost(p.label(), Some(p), p.apc_vehicle())?;
+            }
+        }
         if patch.reset == Some(true) {
             self.reset();
         }
