@@ -875,8 +875,9 @@ impl<'a> TimePlot<'a> {
                             .step_by(stride)
                             .map(|s| [s.t_s, (self.value)(s, k)])
                             .collect();
+                        // Named by the ghost alone: one legend entry (and toggle) per ghost.
                         p.line(
-                            Line::new(format!("{name} · {g}"), PlotPoints::from(points))
+                            Line::new(format!("{g} (dashed)"), PlotPoints::from(points))
                                 .color(colour.gamma_multiply(0.7))
                                 .style(egui_plot::LineStyle::dashed_loose()),
                         );
@@ -912,10 +913,10 @@ fn fonts() -> egui::FontDefinitions {
 }
 
 /// Where ghost `i` is drawn beside the vehicle in side-by-side compare mode:
-/// alternately 0.9 m east and west, further out for each pair, m (NED).
+/// alternately 1.4 m east and west, further out for each pair, m (NED).
 pub fn ghost_offset_nav_m(i: usize) -> glam::DVec3 {
     let side = if i.is_multiple_of(2) { 1.0 } else { -1.0 };
-    glam::DVec3::new(0.0, side * 0.9 * (1 + i / 2) as f64, 0.0)
+    glam::DVec3::new(0.0, side * 1.4 * (1 + i / 2) as f64, 0.0)
 }
 
 /// The frame's scene geometry (vehicle, ghosts, grid, trail), shared by the app and the tests.
