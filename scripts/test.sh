@@ -17,7 +17,7 @@ stamp "cargo test --no-default-features (physics without the viewer)"
 cargo test --no-default-features --tests
 
 stamp "web build (cargo xtask web)"
-cargo xtask web --no-opt   # wasm-opt (minutes) is left to `cargo xtask web`; the tests need no size optimisation
+cargo xtask web
 
 stamp "browser tests (headless Chromium)"
 node --test --test-reporter=spec tests/browser/

@@ -22,7 +22,7 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("web") => build_web(&args[1..]).map(|_| ()),
         Some("serve") => serve_cmd(&args[1..]),
-        _ => Err("usage: cargo xtask web [--no-opt] | cargo xtask serve [--port 8080] [--no-build] [--no-opt]".into()),
+        _ => Err("usage: cargo xtask web [--wasm-opt] | cargo xtask serve [--port 8080] [--no-build] [--wasm-opt]".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -253,8 +253,13 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
     b.generate(&dist)
         .map_err(|e| format!("wasm-bindgen: {e}"))?;
     let bg = dist.join("tiltlab_bg.wasm");
-    if args.iter().any(|a| a == "--no-opt") {
-        eprintln!("xtask: skipping wasm-opt (--no-opt)");
+    // wasm-opt -Oz is off by default: measured on this module it takes about
+    // 12 minutes on 2 cores and, while it shrinks the raw file by 11 %, the
+    // gzipped download (what the browser fetches) grows by 7 %
+    // (2.46 -> 2.63 MB). `--wasm-opt` still runs it; `--no-opt` is accepted
+    // for older scripts and changes nothing.
+    if !args.iter().any(|a| a == "--wasm-opt") {
+        eprintln!("xtask: not running wasm-opt (it makes the gzipped download larger here; --wasm-opt to run it)");
     } else if let Some(opt) = wasm_opt(&root) {
         eprintln!("xtask: {} -Oz", opt.display());
         let tmp = dist.join("tiltlab_opt.wasm");
