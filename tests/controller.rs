@@ -344,3 +344,52 @@ fn scenario_with_controller_holds_the_vtail_level_where_open_loop_diverges() {
     let z_end = rec.last().unwrap().state.position_nav_m.z;
     assert!((z_end + 2.0).abs() < 0.15, "height change {z_end}");
 }
+
+#[test]
+fn at_full_throttle_the_collective_gives_way_to_roll() {
+    // A 10 m/s climb request with motors limited to 7000 rpm saturates the
+    // collective; the roll-and-pitch request is still given in full at every
+    // step (the collective moves down just enough to leave room), and the
+    // roll setpoint is reached while it climbs. (Without that, the motor at
+    // its limit would leave no room and roll would get nothing.)
+    let v = Preset::VTail.vehicle(&prop());
+    let gains = Gains {
+        max_climb_m_s: 10.0,
+        max_rpm: 7000.0,
+        ..Gains::default()
+    };
+    let env = Environment::default();
+    let mut c = Controller::new(&v, &env, gains).unwrap();
+    let mut sim = Simulator::new(v.clone(), env, DT).unwrap();
+    sim.reset(State::default(), &c.trim_rpm());
+    let target = 10f64.to_radians();
+    let sp = Setpoint {
+        roll_rad: target,
+        climb_m_s: 10.0,
+        ..Default::default()
+    };
+    let mut peak_roll: f64 = 0.0;
+    let mut saturated_collective = false;
+    for k in 0..600 {
+        let rpm = c.update(sim.state(), &sp, DT).to_vec();
+        assert_eq!(
+            c.status().roll_pitch_share,
+            1.0,
+            "step {k}: {:?}",
+            c.status()
+        );
+        saturated_collective |= rpm.iter().any(|r| (r - 7000.0).abs() < 1e-6);
+        sim.step(&Inputs {
+            rpm,
+            ..Default::default()
+        })
+        .unwrap();
+        peak_roll = peak_roll.max(sim.state().euler_rad().x);
+    }
+    assert!(
+        saturated_collective,
+        "the climb never reached the rpm limit"
+    );
+    assert!(peak_roll > 0.85 * target, "peak roll {peak_roll}");
+    assert!(-sim.state().velocity_nav_m_s.z > 1.0, "it climbs");
+}

@@ -231,11 +231,19 @@ fn stabilised_flight_follows_the_sticks_and_levels_when_they_are_released() {
 #[test]
 fn compare_through_the_embedding_api() {
     let mut live = LiveSim::new(Preset::VTail);
-    live.apply_patch_json(r#"{"compare": ["normal", "dihedral"]}"#).unwrap();
+    live.apply_patch_json(r#"{"compare": ["normal", "dihedral"]}"#)
+        .unwrap();
     let s = live.state_json("test");
-    let labels: Vec<&str> = s["ghosts"].as_array().unwrap().iter().map(|g| g["label"].as_str().unwrap()).collect();
+    let labels: Vec<&str> = s["ghosts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| g["label"].as_str().unwrap())
+        .collect();
     assert_eq!(labels, ["Normal", "Dihedral"]);
-    let e = live.apply_patch_json(r#"{"compare": ["normal", "hexa"]}"#).unwrap_err();
+    let e = live
+        .apply_patch_json(r#"{"compare": ["normal", "hexa"]}"#)
+        .unwrap_err();
     assert!(e.starts_with("compare[1]: unknown preset"), "{e}");
     assert_eq!(live.ghosts.len(), 2, "a refused patch keeps the ghosts");
     live.apply_patch_json(r#"{"compare": []}"#).unwrap();

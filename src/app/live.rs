@@ -284,10 +284,9 @@ impl LiveSim {
     /// is refused with the reason and direct commands stay.
     pub fn set_stabilised(&mut self, on: bool) -> Result<(), String> {
         if !on {
-            if let Some(c) = self.controller.take() {
+            if self.controller.take().is_some() {
                 // Hand back to the sliders at the speeds the controller last used.
                 let rpm: Vec<f64> = self.sim.motor_rpm().to_vec();
-                drop(c);
                 self.config.set_rpm_commands(&rpm);
             }
             for g in &mut self.ghosts {
@@ -453,7 +452,10 @@ impl LiveSim {
                 presets.push(p);
             }
             if presets.len() > MAX_GHOSTS {
-                return Err(format!("compare: at most {MAX_GHOSTS} presets, got {}", presets.len()));
+                return Err(format!(
+                    "compare: at most {MAX_GHOSTS} presets, got {}",
+                    presets.len()
+                ));
             }
             self.ghosts.clear();
             for p in presets {

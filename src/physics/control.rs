@@ -7,9 +7,13 @@
 //!
 //! 1. **Attitude loop** (attitude mode): the setpoint attitude is
 //!    `q_sp = q(roll_sp, pitch_sp, psi_sp)`, with the heading `psi_sp`
-//!    integrated from the yaw-rate setpoint. The error quaternion
-//!    `q_e = q^-1 q_sp` (shortest way round) gives the body-axis error vector
-//!    `e = 2 vec(q_e)` (rad for small errors), and the rate setpoint is
+//!    integrated from the yaw-rate setpoint. The tilt is corrected first (the
+//!    reduced attitude: the shortest rotation taking the body z axis onto the
+//!    setpoint's), and only the fraction `K_att,yaw / K_att,roll` of the
+//!    remaining heading error is asked for, so yaw never takes from roll and
+//!    pitch ([`prioritise_tilt`]). The error quaternion `q_e = q^-1 q_d`
+//!    (shortest way round) gives the body-axis error vector `e = 2 vec(q_e)`
+//!    (rad for small errors), and the rate setpoint is
 //!    `w_sp = K_att e + [0, 0, r_sp]`, clamped to the rate limits.
 //!    In rate mode the roll and pitch rates come from the setpoint directly.
 //! 2. **Rate loop**: with `e_w = w_sp - w`, the wanted angular acceleration
@@ -25,11 +29,13 @@
 //!    torques included) and `P` the pseudo-inverse of the [Fz; L; M; N] rows of
 //!    the effectiveness matrix at trim ([`crate::physics::effectiveness`]).
 //!    **Saturation**: each motor's thrust is bounded by 0 and its static
-//!    thrust at `max_rpm`. The collective is scaled back until it fits, then
-//!    the roll-and-pitch part is scaled by the largest factor in [0, 1] that
-//!    keeps every motor within bounds, then the yaw part likewise, so attitude
-//!    wins over yaw as in PX4's mixer. While an axis is cut back its
-//!    integrator holds (anti-windup).
+//!    thrust at `max_rpm`. The collective is scaled back until it fits, and
+//!    moved further (down near full throttle, up near zero) where that leaves
+//!    room for the whole roll-and-pitch request; then the roll-and-pitch part
+//!    is scaled by the largest factor in [0, 1] that keeps every motor within
+//!    bounds, then the yaw part likewise, so attitude wins over collective and
+//!    yaw, as in PX4's mixer. While an axis is cut back its integrator holds
+//!    (anti-windup).
 //! 5. Thrust to speed through the static CT: `rpm_i = 60 sqrt(f_i / (CT rho D^4))`.
 //!
 //! The controller runs once per simulation step, so a run stays deterministic.
@@ -372,7 +378,14 @@ impl Controller {
                     clean(sp.pitch_rad).clamp(-tilt, tilt),
                     self.heading_rad,
                 );
-                let mut qe: DQuat = q.inverse() * q_sp;
+                let att = g.attitude_p_per_s;
+                let yaw_weight = if att[0] > 0.0 {
+                    (att[2] / att[0]).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                let qd = prioritise_tilt(q, q_sp, yaw_weight);
+                let mut qe: DQuat = q.inverse() * qd;
                 if qe.w < 0.0 {
                     qe = -qe;
                 }
@@ -425,12 +438,26 @@ impl Controller {
                 scale = scale.min(self.max_thrust_n[i] / self.trim_thrust_n[i]);
             }
         }
-        let mut f: Vec<f64> = self.trim_thrust_n.iter().map(|t| t * scale).collect();
         let d_rp: Vec<f64> = self
             .alloc
             .iter()
             .map(|a| a[0] * tau.x + a[1] * tau.y)
             .collect();
+        // Roll and pitch before the collective: near full (or zero) throttle
+        // the collective moves just enough to leave room for the whole
+        // roll-and-pitch request, where some collective can.
+        let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+        for i in 0..n {
+            let t = self.trim_thrust_n[i];
+            if t > 0.0 {
+                hi = hi.min((self.max_thrust_n[i] - d_rp[i]) / t);
+                lo = lo.max(-d_rp[i] / t);
+            }
+        }
+        if lo <= hi {
+            scale = scale.clamp(lo, hi);
+        }
+        let mut f: Vec<f64> = self.trim_thrust_n.iter().map(|t| t * scale).collect();
         let d_y: Vec<f64> = self.alloc.iter().map(|a| a[2] * tau.z).collect();
         let s_rp = reach(&f, &d_rp, &self.max_thrust_n);
         for i in 0..n {
@@ -484,7 +511,36 @@ fn reach(f: &[f64], d: &[f64], max: &[f64]) -> f64 {
             t = t.min(f[i] / -d[i]);
         }
     }
-    t.clamp(0.0, 1.0)
+    // Rounding when a bound was met exactly (the collective moved to leave
+    // just enough room) is not a saturation.
+    if t > 1.0 - 1e-9 {
+        1.0
+    } else {
+        t.max(0.0)
+    }
+}
+
+/// The setpoint attitude with the tilt correction first (Brescianini's
+/// reduced attitude, as PX4 does it): the shortest rotation that brings the
+/// body z axis onto the setpoint's, then only `yaw_weight` of the remaining
+/// rotation about that axis. A large heading error then never takes from roll
+/// and pitch, and yaw is corrected at its own (usually lower) gain.
+fn prioritise_tilt(q: DQuat, q_sp: DQuat, yaw_weight: f64) -> DQuat {
+    let z = q * DVec3::Z;
+    let z_sp = q_sp * DVec3::Z;
+    let red = DQuat::from_rotation_arc(z.normalize(), z_sp.normalize()) * q;
+    if !red.is_finite() {
+        return q_sp;
+    }
+    let mut mix = red.inverse() * q_sp;
+    if mix.w < 0.0 {
+        mix = -mix;
+    }
+    // `mix` is a rotation about body z only (up to rounding).
+    let w = mix.w.clamp(-1.0, 1.0);
+    let zc = mix.z.clamp(-1.0, 1.0);
+    let half = yaw_weight * zc.atan2(w);
+    (red * DQuat::from_xyzw(0.0, 0.0, half.sin(), half.cos())).normalize()
 }
 
 fn wrap_pi(a: f64) -> f64 {
