@@ -219,6 +219,13 @@ impl egui::DroppedFile for Dropped {
     }
 }
 
+/// The last validation replay's largest roll divergence, rad.
+fn roll_divergence(h: &Harness<'static, TiltlabApp>) -> f64 {
+    let result = h.state().validation.result.as_ref().expect("a replay ran");
+    let r = result.as_ref().expect("the replay succeeded");
+    r.summary.max_divergence_roll_rad.expect("the log has roll")
+}
+
 fn drop_file(h: &mut Harness<'static, TiltlabApp>, name: &str, bytes: &[u8]) {
     h.input_mut()
         .dropped_files
@@ -255,47 +262,19 @@ fn dropped_flight_log_and_bench_table_replay_in_the_app() {
     h.step();
     h.step();
     // The app's V-tail is the model the example was generated with: zero divergence.
-    let s = &h
-        .state()
-        .validation
-        .result
-        .as_ref()
-        .unwrap()
-        .as_ref()
-        .unwrap()
-        .summary;
-    assert!(s.max_divergence_roll_rad.unwrap() < 1e-9, "{s:?}");
+    let d = roll_divergence(&h);
+    assert!(d < 1e-9, "{d}");
     h.get_by_label("roll: 0.0000 rad at 0.00 s");
     // The example button loads the mismatched log; the paper-style corrections recover it.
     h.get_by_label_contains("Load the example")
         .click_accesskit();
     h.step();
     h.state_mut().run_validation();
-    let d = h
-        .state()
-        .validation
-        .result
-        .as_ref()
-        .unwrap()
-        .as_ref()
-        .unwrap()
-        .summary
-        .max_divergence_roll_rad
-        .unwrap();
+    let d = roll_divergence(&h);
     assert!(d > 0.1, "{d}");
     h.state_mut().validation.motor_rpm_scale = [1.0, 1.045, 1.0, 1.0];
     h.state_mut().validation.arm_delta_mm = [3.0; 4];
     h.state_mut().run_validation();
-    let d = h
-        .state()
-        .validation
-        .result
-        .as_ref()
-        .unwrap()
-        .as_ref()
-        .unwrap()
-        .summary
-        .max_divergence_roll_rad
-        .unwrap();
+    let d = roll_divergence(&h);
     assert!(d < 1e-9, "{d}");
 }

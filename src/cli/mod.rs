@@ -100,33 +100,7 @@ enum Command {
         json: bool,
     },
     /// Replay a flight log through a scenario's vehicle and compare the attitude (paper Section III).
-    Replay {
-        /// Flight-log CSV: t_s, rpm_i | throttle_i_pct | pwm_i_us per motor, optional roll_rad, pitch_rad, yaw_rad.
-        log: PathBuf,
-        /// Scenario TOML giving the vehicle, environment and dt (its run inputs are not used).
-        #[arg(long)]
-        scenario: PathBuf,
-        /// Bench CSV (throttle_pct,thrust_n) turning throttle or PWM into thrust and rpm.
-        #[arg(long)]
-        calibration: Option<PathBuf>,
-        /// Factor on every motor's speed (the paper used 0.70).
-        #[arg(long, default_value_t = 1.0)]
-        rpm_scale: f64,
-        /// Per-motor speed factors, comma-separated (the paper: 1,1.045,1,1).
-        #[arg(long)]
-        motor_rpm_scale: Option<String>,
-        /// Per-motor change of arm length, mm, comma-separated.
-        #[arg(long)]
-        arm_delta_mm: Option<String>,
-        /// Write simulated and measured angles per log row to this CSV.
-        #[arg(long)]
-        csv: Option<PathBuf>,
-        /// Draw simulated against measured angles into this SVG.
-        #[arg(long)]
-        svg: Option<PathBuf>,
-        #[arg(long)]
-        json: bool,
-    },
+    Replay(replay::Args),
     /// Write the shipped validation example (scenario, bench table, two logs), generated from the model.
     ReplayExample {
         #[arg(long, default_value = "assets/validation")]
@@ -169,27 +143,9 @@ enum PropellerCommand {
 
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Replay {
-            log,
-            scenario,
-            calibration,
-            rpm_scale,
-            motor_rpm_scale,
-            arm_delta_mm,
-            csv,
-            svg,
-            json,
-        } => {
-            let (s, _) = replay::run(replay::Args {
-                log,
-                scenario,
-                calibration,
-                rpm_scale,
-                motor_rpm_scale,
-                arm_delta_mm,
-                csv,
-                svg,
-            })?;
+        Command::Replay(args) => {
+            let json = args.json;
+            let (s, _) = replay::run(args)?;
             if json {
                 outln!("{}", serde_json::to_string(&s).map_err(|e| e.to_string())?);
             } else {

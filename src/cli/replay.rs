@@ -38,15 +38,35 @@ pub fn list(option: &str, text: &str) -> Result<Vec<f64>, String> {
         .collect()
 }
 
+/// `tiltlab replay`'s arguments.
+#[derive(clap::Args, Debug)]
 pub struct Args {
+    /// Flight-log CSV: t_s, rpm_i | throttle_i_pct | pwm_i_us per motor, optional roll_rad, pitch_rad, yaw_rad.
     pub log: PathBuf,
+    /// Scenario TOML giving the vehicle, environment and dt (its run inputs are not used).
+    #[arg(long)]
     pub scenario: PathBuf,
+    /// Bench CSV (throttle_pct,thrust_n) turning throttle or PWM into thrust and rpm.
+    #[arg(long)]
     pub calibration: Option<PathBuf>,
+    /// Factor on every motor's speed (the paper used 0.70).
+    #[arg(long, default_value_t = 1.0)]
     pub rpm_scale: f64,
+    /// Per-motor speed factors, comma-separated (the paper: 1,1.045,1,1).
+    #[arg(long)]
     pub motor_rpm_scale: Option<String>,
+    /// Per-motor change of arm length, mm, comma-separated.
+    #[arg(long)]
     pub arm_delta_mm: Option<String>,
+    /// Write simulated and measured angles per log row to this CSV.
+    #[arg(long)]
     pub csv: Option<PathBuf>,
+    /// Draw simulated against measured angles into this SVG.
+    #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Print one JSON object (max_divergence_roll_rad, ...) instead of the summary.
+    #[arg(long)]
+    pub json: bool,
 }
 
 pub fn run(a: Args) -> Result<(ReplaySummary, Vec<ReplayRow>), String> {

@@ -382,12 +382,7 @@ impl PropellerTable {
 
     /// Writes the table as CSV (`rpm,j,ct,cp`), shortest round-trip decimals.
     pub fn to_csv(&self, header_comment: &str) -> String {
-        let mut out = String::new();
-        for line in header_comment.lines() {
-            out.push_str("# ");
-            out.push_str(line);
-            out.push('\n');
-        }
+        let mut out = comment_block(header_comment);
         out.push_str("rpm,j,ct,cp\n");
         for b in &self.blocks {
             for k in 0..b.j.len() {
@@ -486,4 +481,9 @@ impl Propeller {
             PropellerKind::Constant { .. } => None,
         }
     }
+}
+
+/// `text` as CSV comment lines (`# ...`), one per line, for the top of a file.
+pub fn comment_block(text: &str) -> String {
+    text.lines().map(|l| format!("# {l}\n")).collect()
 }

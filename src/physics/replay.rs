@@ -56,6 +56,18 @@ fn lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
         .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
 }
 
+/// The header line of a CSV: its line number, text and trimmed column names.
+fn header<'a>(
+    rows: &mut impl Iterator<Item = (usize, &'a str)>,
+    source: &str,
+    expected: &str,
+) -> Result<(usize, &'a str, Vec<&'a str>), ModelError> {
+    let (line, text) = rows
+        .next()
+        .ok_or_else(|| data_err(source, 0, format!("empty: expected a header {expected}")))?;
+    Ok((line, text, text.split(',').map(str::trim).collect()))
+}
+
 fn number(source: &str, line: usize, column: &str, cell: &str) -> Result<f64, ModelError> {
     let v: f64 = cell.trim().parse().map_err(|_| {
         data_err(
@@ -105,14 +117,7 @@ impl Calibration {
     /// Parses a bench CSV (see the module docs); errors name the line and column.
     pub fn from_csv(text: &str, source: &str) -> Result<Self, ModelError> {
         let mut rows = lines(text);
-        let Some((hl, header)) = rows.next() else {
-            return Err(data_err(
-                source,
-                0,
-                "empty: expected a header `throttle_pct,thrust_n`",
-            ));
-        };
-        let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+        let (hl, header_text, cols) = header(&mut rows, source, "`throttle_pct,thrust_n`")?;
         let grams = match cols.as_slice() {
             ["throttle_pct", "thrust_n"] => false,
             ["throttle_pct", "thrust_g"] => true,
@@ -122,7 +127,7 @@ impl Calibration {
                     hl,
                     format!(
                     "header must be `throttle_pct,thrust_n` or `throttle_pct,thrust_g`, got `{}`",
-                    short(header)
+                    short(header_text)
                 ),
                 ))
             }
@@ -176,12 +181,7 @@ impl Calibration {
 
     /// The CSV form (thrust in N), read back equal by [`Self::from_csv`].
     pub fn to_csv(&self, comment: &str) -> String {
-        let mut s = String::new();
-        for l in comment.lines() {
-            s.push_str("# ");
-            s.push_str(l);
-            s.push('\n');
-        }
+        let mut s = crate::physics::propeller::comment_block(comment);
         s.push_str("throttle_pct,thrust_n\n");
         for (t, f) in &self.points {
             s.push_str(&format!("{},{}\n", num(*t), num(*f)));
@@ -288,14 +288,7 @@ impl FlightLog {
     /// Parses a flight-log CSV (see the module docs); errors name the line and column.
     pub fn from_csv(text: &str, source: &str) -> Result<Self, ModelError> {
         let mut rows = lines(text);
-        let Some((hl, header)) = rows.next() else {
-            return Err(data_err(
-                source,
-                0,
-                "empty: expected a header starting `t_s,`",
-            ));
-        };
-        let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+        let (hl, _, cols) = header(&mut rows, source, "starting `t_s,`")?;
         if cols.first() != Some(&"t_s") {
             return Err(data_err(
                 source,
@@ -452,12 +445,7 @@ impl FlightLog {
 
     /// The CSV form, read back equal by [`Self::from_csv`].
     pub fn to_csv(&self, comment: &str) -> String {
-        let mut s = String::new();
-        for l in comment.lines() {
-            s.push_str("# ");
-            s.push_str(l);
-            s.push('\n');
-        }
+        let mut s = crate::physics::propeller::comment_block(comment);
         let mut header = vec!["t_s".to_owned()];
         header.extend((1..=self.motors).map(|i| self.kind.column(i)));
         for k in 0..3 {
