@@ -384,6 +384,10 @@ impl LiveSim {
     /// the same sticks under its own controller, or the main commands' offsets
     /// from the main trim on each one's own trim.
     fn fill_ghost_inputs(&mut self, k: u64) {
+        if self.ghosts.is_empty() {
+            // Every live step comes here: nothing to allocate without ghosts.
+            return;
+        }
         let main_offsets: Vec<f64> = match &self.trim_rpm {
             Some(t) => self.inputs.rpm.iter().zip(t).map(|(c, t)| c - t).collect(),
             None => vec![],

@@ -531,7 +531,12 @@ impl TiltlabApp {
         let env = self.live.environment();
         match crate::physics::trim::trim(v, env) {
             Ok(t) => {
-                let au = effectiveness::authority(v, env.air_density_kg_m3, &t.rpm, 10000.0);
+                let au = effectiveness::authority(
+                    v,
+                    env.air_density_kg_m3,
+                    &t.rpm,
+                    crate::physics::control::DEFAULT_MAX_RPM,
+                );
                 ui.label(format!(
                     "authority at trim (0..10000 rpm): roll {:.3}, pitch {:.3}, yaw {:.3} N m",
                     au.roll_n_m, au.pitch_n_m, au.yaw_n_m

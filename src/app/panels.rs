@@ -7,7 +7,7 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 use crate::app::config::LiveConfig;
 use crate::app::live::{LiveSim, MAX_GHOSTS};
 use crate::app::TiltlabApp;
-use crate::physics::control::{Gains, Mode, Sticks};
+use crate::physics::control::{Gains, Mode, Sticks, DEFAULT_MAX_RPM};
 use crate::physics::effectiveness::{self, SweepPoint};
 use crate::physics::presets::Preset;
 
@@ -310,8 +310,7 @@ impl TiltlabApp {
                 if ui.button(format!("sweep {} 0..45°", p.label())).clicked() {
                     let tilts: Vec<f64> = (0..=45).map(f64::from).collect();
                     let threads = if cfg!(target_arch = "wasm32") { 1 } else { 0 };
-                    let all =
-                        effectiveness::tilt_sweep(p, &tilts, effectiveness_max_rpm(), threads);
+                    let all = effectiveness::tilt_sweep(p, &tilts, DEFAULT_MAX_RPM, threads);
                     let failed = all.iter().filter(|r| r.is_err()).count();
                     self.sweep = Some(SweepResult {
                         preset: p,
@@ -397,10 +396,6 @@ impl TiltlabApp {
             }
         }
     }
-}
-
-fn effectiveness_max_rpm() -> f64 {
-    crate::physics::control::DEFAULT_MAX_RPM
 }
 
 /// A square stick pad: drag to move (x right, y up; `invert_y`: up is

@@ -94,7 +94,7 @@ enum Command {
         #[arg(long = "tilt-deg", default_value = "0:45:1")]
         tilt_deg: String,
         /// Highest motor speed the authority may use, rpm.
-        #[arg(long, default_value_t = 10000.0)]
+        #[arg(long, default_value_t = tiltlab::physics::control::DEFAULT_MAX_RPM)]
         max_rpm: f64,
         #[arg(long)]
         json: bool,
