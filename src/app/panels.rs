@@ -309,8 +309,7 @@ impl TiltlabApp {
             for p in [Preset::VTail, Preset::Dihedral] {
                 if ui.button(format!("sweep {} 0..45°", p.label())).clicked() {
                     let tilts: Vec<f64> = (0..=45).map(f64::from).collect();
-                    let threads = if cfg!(target_arch = "wasm32") { 1 } else { 0 };
-                    let all = effectiveness::tilt_sweep(p, &tilts, DEFAULT_MAX_RPM, threads);
+                    let all = effectiveness::tilt_sweep(p, &tilts, DEFAULT_MAX_RPM, 0);
                     let failed = all.iter().filter(|r| r.is_err()).count();
                     self.sweep = Some(SweepResult {
                         preset: p,

@@ -58,7 +58,7 @@ pub fn run(json: bool, threads: Option<usize>) -> Result<(), String> {
 /// run with the yaw pulse at 0.1 s; returns each run's peak yaw rate.
 pub fn sweep_runs(threads: usize) -> Result<Vec<f64>, String> {
     let prop = Propeller::apc_9x45mr();
-    let results = tiltlab::sweep::parallel_map(SWEEP_RUNS, threads, |i| {
+    let results = tiltlab::sweep::map_indexed(SWEEP_RUNS, threads, |i| {
         let tilt_deg = 45.0 * i as f64 / (SWEEP_RUNS - 1) as f64;
         let mut sc = experiments::scenario(Preset::VTail, Experiment::Yaw, &prop);
         sc.vehicle.motors[1].tilt_x_rad = tilt_deg.to_radians();

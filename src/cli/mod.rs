@@ -223,7 +223,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
             if !(hours.is_finite() && hours > 0.0 && hours <= 100.0) {
                 return Err(format!("--hours: must be within (0, 100], got {hours}"));
             }
-            let runs: Vec<_> = tiltlab::sweep::parallel_map(3, 0, |i| {
+            let runs: Vec<_> = tiltlab::sweep::map_indexed(3, 0, |i| {
                 tiltlab::physics::bench::long_run(Preset::ALL[i], hours * 3600.0, controller)
             });
             if json {

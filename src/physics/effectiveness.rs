@@ -176,7 +176,7 @@ pub fn tilt_sweep(
 ) -> Vec<Result<SweepPoint, crate::physics::ModelError>> {
     let prop = crate::physics::Propeller::apc_9x45mr();
     let env = crate::physics::Environment::default();
-    crate::sweep::parallel_map(tilts_deg.len(), threads, |k| {
+    crate::sweep::map_indexed(tilts_deg.len(), threads, |k| {
         let tilt_deg = tilts_deg[k];
         let v = tilted(preset, tilt_deg, &prop);
         let t = crate::physics::trim::trim(&v, &env)?;
