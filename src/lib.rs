@@ -1,15 +1,18 @@
 //! Tiltlab: what tilting a quadcopter's motors does to its flight.
 //!
-//! [`physics`] is the one flight-model core (no UI, GPU or web dependency);
-//! the app (feature `viewer`), the CLI and the tests all call it.
+//! Layers, each depending only on those before it:
+//! [`physics`] (the one flight-model core, no UI, GPU or web dependency),
+//! [`formats`] (files and text), [`studies`] (what is computed from runs),
+//! then the app (feature `viewer`), the CLI and the browser entry point.
 
 // `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it is also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 // Loops over several per-motor arrays at once read clearer indexed.
 #![allow(clippy::needless_range_loop)]
 
+pub mod formats;
 pub mod physics;
-pub mod sweep;
+pub mod studies;
 
 #[cfg(feature = "viewer")]
 pub mod app;

@@ -86,8 +86,8 @@ impl WebHandle {
     /// Replays one of the paper's manoeuvres from trim: `yaw`, `pitch`, `roll` or `disturbance`.
     #[wasm_bindgen(js_name = startManoeuvre)]
     pub fn start_manoeuvre(&self, name: &str) -> Result<(), JsValue> {
-        let e = crate::physics::experiments::Experiment::from_key(name)
-            .filter(|e| *e != crate::physics::experiments::Experiment::Hover)
+        let e = crate::studies::experiments::Experiment::from_key(name)
+            .filter(|e| *e != crate::studies::experiments::Experiment::Hover)
             .ok_or_else(|| {
                 JsValue::from_str(&format!(
                     "manoeuvre: unknown `{name}` (yaw, pitch, roll, disturbance)"
@@ -119,7 +119,7 @@ impl WebHandle {
     /// Runs one physics benchmark in this build (steps per second, V-tail, table propeller).
     #[wasm_bindgen(js_name = benchStepsPerSecond)]
     pub fn bench_steps_per_second(steps: u32) -> f64 {
-        crate::physics::bench::steps_per_second(steps as u64, &|| js_sys::Date::now() / 1e3)
+        crate::studies::bench::steps_per_second(steps as u64, &|| js_sys::Date::now() / 1e3)
     }
 }
 

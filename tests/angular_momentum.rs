@@ -11,7 +11,7 @@ mod common;
 use common::*;
 use glam::DVec3;
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::scenario::BaseRpm;
+use tiltlab::physics::run::BaseRpm;
 use tiltlab::physics::{Environment, State};
 
 fn world_momentum(s: &State, inertia: DVec3, h_body: DVec3) -> DVec3 {

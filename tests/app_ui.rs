@@ -170,12 +170,13 @@ fn pasted_px4_parameters_replace_the_configuration_or_are_refused() {
     h.get_by_label("Share and keep").click();
     h.step();
     // The dihedral preset's own export, pasted back.
-    let v = tiltlab::physics::presets::Preset::Dihedral.apc_vehicle();
+    let v = tiltlab::physics::presets::Preset::Dihedral
+        .vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     let rpm = tiltlab::physics::trim::trim(&v, &Default::default())
         .unwrap()
         .rpm;
     let text =
-        tiltlab::physics::px4::export_params(&tiltlab::physics::px4::rotors(&v, &rpm), "test");
+        tiltlab::formats::px4::export_params(&tiltlab::formats::px4::rotors(&v, &rpm), "test");
     h.state_mut().px4_paste_for_test(&text);
     h.get_by_label("Import pasted PX4 parameters")
         .click_accesskit();

@@ -9,7 +9,7 @@ use tiltlab::physics::control::{Controller, Gains, Mode, Setpoint, Sticks};
 use tiltlab::physics::dynamics::quat_from_euler;
 use tiltlab::physics::effectiveness;
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::scenario::{BaseRpm, Pulse};
+use tiltlab::physics::run::{BaseRpm, Pulse};
 use tiltlab::physics::{Environment, Inputs, Propeller, Simulator, State, StepRecord, Vehicle};
 
 const DT: f64 = 0.001;
@@ -47,7 +47,7 @@ fn fly(
 }
 
 fn prop() -> Propeller {
-    Propeller::apc_9x45mr()
+    tiltlab::formats::propeller_csv::apc_9x45mr()
 }
 
 #[test]

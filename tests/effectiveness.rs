@@ -3,14 +3,15 @@
 //! `[0, 0, -1; r x d - s k d] = [0, 0, -1; -r_y, r_x, s k]` with
 //! `k = CP D / (2 pi CT)` at its speed.
 
-use tiltlab::physics::effectiveness::{authority, matrix, tilt_sweep};
+use tiltlab::physics::effectiveness::{authority, matrix};
 use tiltlab::physics::presets::Preset;
 use tiltlab::physics::trim::trim;
 use tiltlab::physics::Environment;
+use tiltlab::studies::sweep::tilt_sweep;
 
 #[test]
 fn normal_quad_matrix_matches_the_hand_calculation() {
-    let v = Preset::Normal.apc_vehicle();
+    let v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     let rpm = [5000.0, 5000.0, 5000.0, 5000.0];
     let a = matrix(&v, &rpm);
     // Static CT, CP at 5000 rpm from the file: 0.1150, 0.0453.
@@ -36,7 +37,7 @@ fn normal_quad_matrix_matches_the_hand_calculation() {
 
 #[test]
 fn normal_quad_authority_is_symmetric_and_full_rank() {
-    let v = Preset::Normal.apc_vehicle();
+    let v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     let env = Environment::default();
     let t = trim(&v, &env).unwrap();
     let a = authority(&v, env.air_density_kg_m3, &t.rpm, 10000.0);
@@ -61,7 +62,7 @@ fn normal_quad_authority_is_symmetric_and_full_rank() {
 
 #[test]
 fn collinear_motors_leave_an_axis_uncontrollable() {
-    let mut v = Preset::Normal.apc_vehicle();
+    let mut v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     for m in &mut v.motors {
         m.position_body_m.y = 0.0; // all on the x axis: no roll moment from thrust
         m.spin = tiltlab::physics::Spin::Cw;

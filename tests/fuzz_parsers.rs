@@ -9,11 +9,12 @@
 //! (one million cases per parser).
 
 use proptest::prelude::*;
-use tiltlab::physics::per3::parse_per3;
-use tiltlab::physics::propeller::PropellerTable;
-use tiltlab::physics::px4::{parse_params, rotors_from_params};
-use tiltlab::physics::replay::{self, Calibration, Corrections, FlightLog};
-use tiltlab::physics::scenario::ScenarioFile;
+use tiltlab::formats::bench_csv::Calibration;
+use tiltlab::formats::flight_log::FlightLog;
+use tiltlab::formats::per3::parse_per3;
+use tiltlab::formats::px4::{parse_params, rotors_from_params};
+use tiltlab::formats::scenario::ScenarioFile;
+use tiltlab::studies::replay::{self, Corrections};
 
 const SCENARIO: &str = include_str!("../scenarios/issue_example.toml");
 const CONTROLLED: &str = include_str!("../scenarios/vtail_controlled.toml");
@@ -156,9 +157,9 @@ fn scenario(text: &str) {
             sc.vehicle.validate().unwrap();
             let mut short = sc.clone();
             short.run.duration_s = short.run.dt_s * 3.0;
-            if let Ok(Ok(out)) = short.run(1, |r| {
+            if let Ok(out) = short.run(1, |r| {
                 assert!(r.state.is_finite() || short.run.dt_s > 0.0);
-                Ok::<(), ()>(())
+                Ok::<(), tiltlab::physics::ModelError>(())
             }) {
                 assert!(out.records >= 1);
             }
@@ -232,7 +233,7 @@ proptest! {
         for (a, b, c, d) in rows {
             text.push_str(&format!("{a},{b},{c},{d}\n"));
         }
-        match PropellerTable::from_csv(&text, "fuzz.csv") {
+        match tiltlab::formats::propeller_csv::read(&text, "fuzz.csv") {
             Ok(t) => prop_assert!(!t.blocks.is_empty()),
             Err(e) => named(&e.to_string()),
         }

@@ -4,9 +4,8 @@
 #![cfg(feature = "viewer")]
 
 use tiltlab::app::live::{LiveSim, MAX_CATCH_UP_S};
-use tiltlab::physics::experiments::{self, manoeuvre_peak_rate, Experiment};
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::Propeller;
+use tiltlab::studies::experiments::{self, manoeuvre_peak_rate, Experiment};
 
 #[test]
 fn wall_time_is_paced_into_whole_fixed_steps() {
@@ -47,7 +46,7 @@ fn pause_and_single_step() {
 
 #[test]
 fn replayed_manoeuvres_match_the_paper_runs_exactly() {
-    let prop = Propeller::apc_9x45mr();
+    let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
     for (preset, e) in [
         (Preset::VTail, Experiment::Yaw),
         (Preset::Normal, Experiment::Pitch),
@@ -122,7 +121,7 @@ fn get_state_reports_the_documented_fields() {
 fn the_downloadable_scenario_reads_back() {
     let live = LiveSim::new(Preset::VTail);
     let text = live.scenario_toml().unwrap();
-    let sc = tiltlab::physics::scenario::ScenarioFile::from_toml(&text)
+    let sc = tiltlab::formats::scenario::ScenarioFile::from_toml(&text)
         .unwrap()
         .to_scenario(None)
         .unwrap();
@@ -134,13 +133,22 @@ fn ghosts_replay_a_manoeuvre_exactly_as_the_cli_runs_their_preset() {
     // Compare mode: a V-tail with the normal and dihedral quads beside it;
     // the yaw manoeuvre flies each on its own trim, so every ghost's state
     // equals the CLI's run of its own preset, bit for bit.
-    let prop = Propeller::apc_9x45mr();
+    let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
     let mut live = LiveSim::new(Preset::VTail);
     for p in [Preset::Normal, Preset::Dihedral] {
-        live.add_ghost(p.label(), Some(p), p.apc_vehicle()).unwrap();
+        live.add_ghost(
+            p.label(),
+            Some(p),
+            p.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr()),
+        )
+        .unwrap();
     }
     assert!(live
-        .add_ghost("third", None, Preset::Normal.apc_vehicle())
+        .add_ghost(
+            "third",
+            None,
+            Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr())
+        )
         .is_err());
     live.start_manoeuvre(Experiment::Yaw);
     let n = 1500;
@@ -160,16 +168,23 @@ fn ghosts_replay_a_manoeuvre_exactly_as_the_cli_runs_their_preset() {
 #[test]
 fn ghosts_take_the_same_offsets_from_their_own_trim_in_direct_mode() {
     let mut live = LiveSim::new(Preset::VTail);
-    live.add_ghost("Normal", Some(Preset::Normal), Preset::Normal.apc_vehicle())
-        .unwrap();
+    live.add_ghost(
+        "Normal",
+        Some(Preset::Normal),
+        Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr()),
+    )
+    .unwrap();
     // +200 rpm on M1 of the main vehicle: the ghost's M1 runs 200 rpm over its trim.
     let mut config = live.config.clone();
     config.motors[0].delta_rpm += 200.0;
     live.set_config(config).unwrap();
     live.step_once();
-    let trim = tiltlab::physics::trim::trim(&Preset::Normal.apc_vehicle(), &Default::default())
-        .unwrap()
-        .rpm;
+    let trim = tiltlab::physics::trim::trim(
+        &Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr()),
+        &Default::default(),
+    )
+    .unwrap()
+    .rpm;
     let g = &live.ghosts[0];
     assert!(
         (g.motor_outputs()[0].rpm - (trim[0] + 200.0)).abs() < 1e-6,

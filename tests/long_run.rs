@@ -5,8 +5,8 @@
 //! Under the stabilising controller every preset holds level for the whole
 //! run (`tiltlab longrun --controller` for the hour).
 
-use tiltlab::physics::bench::long_run;
 use tiltlab::physics::presets::Preset;
+use tiltlab::studies::bench::long_run;
 
 #[test]
 fn presets_fly_from_trim_without_nan() {

@@ -9,8 +9,7 @@ mod common;
 
 use common::*;
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::propeller::Propeller;
-use tiltlab::physics::scenario::{BaseRpm, Pulse};
+use tiltlab::physics::run::{BaseRpm, Pulse};
 use tiltlab::physics::{Environment, Vehicle};
 
 fn mirrored(v: &Vehicle) -> Vehicle {
@@ -25,7 +24,7 @@ fn mirrored(v: &Vehicle) -> Vehicle {
 
 #[test]
 fn mirrored_vtail_gives_mirrored_roll_and_yaw() {
-    let v = Preset::VTail.vehicle(&Propeller::apc_9x45mr());
+    let v = Preset::VTail.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     let base = BaseRpm::Values(vec![5200.0, 5700.0, 5190.0, 5690.0]);
     let mut a = scenario(v.clone(), Environment::default(), 3.0, 0.001, base.clone());
     a.run.steps.push(Pulse {

@@ -6,10 +6,11 @@
 mod common;
 
 use glam::DVec3;
+use tiltlab::formats::scenario::ScenarioFile;
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::scenario::{BaseRpm, ScenarioFile};
+use tiltlab::physics::run::BaseRpm;
 use tiltlab::physics::vehicle::Options;
-use tiltlab::physics::{Environment, Inputs, Propeller, Simulator, State};
+use tiltlab::physics::{Environment, Inputs, Simulator, State};
 
 const DT: f64 = 0.001;
 
@@ -105,7 +106,7 @@ fn rotor_drag_opposes_the_airspeed_across_the_rotors() {
 fn wind_enters_through_airspeed_not_ground_speed() {
     // Flying with the wind at the wind's speed is still air: the advance
     // ratio is that of hover. Hovering in a head wind is not.
-    let prop = Propeller::apc_9x45mr();
+    let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
     let mut v = Preset::VTail.vehicle(&prop);
     v.options = Options::default();
     let wind = DVec3::new(3.0, -1.0, 0.5);
@@ -149,10 +150,12 @@ fn options_are_read_from_scenarios_and_checked_by_name() {
         .unwrap();
     assert_eq!(sc.vehicle.options.motor_time_constant_s, 0.03);
     assert_eq!(sc.vehicle.options.rotor_drag_n_per_m_s_per_rev_s, 0.001);
-    let back = ScenarioFile::from_toml(&sc.to_file().to_toml())
-        .unwrap()
-        .to_scenario(None)
-        .unwrap();
+    let back = ScenarioFile::from_toml(
+        &tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml(),
+    )
+    .unwrap()
+    .to_scenario(None)
+    .unwrap();
     assert_eq!(back.vehicle.options, sc.vehicle.options);
     let bad = format!("{base}\n[options]\nrotor_drag_n_per_m_s_per_rev_s = -1\n");
     let e = ScenarioFile::from_toml(&bad)
@@ -164,7 +167,7 @@ fn options_are_read_from_scenarios_and_checked_by_name() {
         "{e}"
     );
     // Every option off (the default) is the paper's model: a trimmed hover stays put.
-    let v = Preset::Normal.vehicle(&Propeller::apc_9x45mr());
+    let v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     assert_eq!(v.options, Options::default());
     let sc = common::scenario(v, Environment::default(), 1.0, DT, BaseRpm::Trim);
     let recs = common::run(&sc);

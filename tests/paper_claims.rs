@@ -3,13 +3,13 @@
 //! paper gives only words ("slightly lower"), the bounds say what the words
 //! mean and leave room for our data differing from the paper's.
 
-use tiltlab::physics::experiments::{self, manoeuvre_peak_rate, Experiment, PaperRatios};
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::propeller::Propeller;
 use tiltlab::physics::StepRecord;
+use tiltlab::studies::experiments::{self, manoeuvre_peak_rate, Experiment, PaperRatios};
 
 fn records(p: Preset, e: Experiment) -> Vec<StepRecord> {
-    let (r, outcome) = experiments::run(p, e, &Propeller::apc_9x45mr()).unwrap();
+    let (r, outcome) =
+        experiments::run(p, e, &tiltlab::formats::propeller_csv::apc_9x45mr()).unwrap();
     assert!(outcome.stopped.is_none());
     r
 }
@@ -68,7 +68,7 @@ fn reversing_every_spin_speeds_the_vtail_pitch_up_contrary_to_the_paper() {
     // T_q sin 30 / (0.2 cos 30) = 0.0142 * 0.5 / 0.173 = 4 % of the moment,
     // and reversing the spins turns that 4 % into help: about 8 % more rate.
     // docs/model.md shows it (figure extra_vtail_pitch_spins.svg).
-    let prop = Propeller::apc_9x45mr();
+    let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
     let paper = peak(Preset::VTail, Experiment::Pitch);
     let mut sc = experiments::scenario(Preset::VTail, Experiment::Pitch, &prop);
     for m in &mut sc.vehicle.motors {

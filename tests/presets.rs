@@ -10,7 +10,10 @@ fn close(a: [f64; 3], b: [f64; 3]) -> bool {
 
 #[test]
 fn normal_axes_point_up() {
-    for m in Preset::Normal.apc_vehicle().motors {
+    for m in Preset::Normal
+        .vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr())
+        .motors
+    {
         assert!(close(m.thrust_dir_body().to_array(), [0.0, 0.0, -1.0]));
     }
 }
@@ -19,7 +22,7 @@ fn normal_axes_point_up() {
 fn dihedral_axes_lean_fourteen_degrees_toward_the_centre_about_both_axes() {
     let t = 14f64.to_radians().tan();
     let n = (1.0 + 2.0 * t * t).sqrt();
-    let v = Preset::Dihedral.apc_vehicle();
+    let v = Preset::Dihedral.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     for m in &v.motors {
         let (x, y) = (m.position_body_m.x, m.position_body_m.y);
         // Toward the centre: the horizontal part opposes the arm.
@@ -35,7 +38,7 @@ fn dihedral_axes_lean_fourteen_degrees_toward_the_centre_about_both_axes() {
 
 #[test]
 fn vtail_rear_axes_lean_thirty_degrees_toward_each_other() {
-    let v = Preset::VTail.apc_vehicle();
+    let v = Preset::VTail.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     let (s, c) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
     assert!(close(
         v.motors[0].thrust_dir_body().to_array(),
@@ -58,7 +61,7 @@ fn vtail_rear_axes_lean_thirty_degrees_toward_each_other() {
 
 #[test]
 fn table_one_layout_and_spins() {
-    let v = Preset::Normal.apc_vehicle();
+    let v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     let pos: Vec<[f64; 3]> = v
         .motors
         .iter()

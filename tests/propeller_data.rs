@@ -1,9 +1,9 @@
 //! The APC PER3 reader against the file itself, the shipped table against
 //! the PER3 file, and the interpolation rules of MODEL.md.
 
-use tiltlab::physics::per3::parse_per3;
-use tiltlab::physics::propeller::{Propeller, PropellerKind, PropellerTable, APC_9X45MR_CSV};
-use tiltlab::physics::ModelError;
+use tiltlab::formats::per3::parse_per3;
+use tiltlab::formats::propeller_csv::APC_9X45MR_CSV;
+use tiltlab::physics::propeller::{PropellerKind, PropellerTable};
 
 const PER3: &[u8] = include_bytes!("../assets/propellers/source/APC_PER3_9x45MR_v2022.dat");
 
@@ -63,7 +63,7 @@ fn per3_values_match_rows_of_the_file() {
 
 #[test]
 fn shipped_table_equals_the_per3_file_value_for_value() {
-    let shipped = PropellerTable::from_csv(APC_9X45MR_CSV, "shipped").unwrap();
+    let shipped = tiltlab::formats::propeller_csv::read(APC_9X45MR_CSV, "shipped").unwrap();
     assert_eq!(shipped, table());
     assert!(
         APC_9X45MR_CSV.contains("APC_PER3_9x45MR_v2022.dat"),
@@ -73,7 +73,7 @@ fn shipped_table_equals_the_per3_file_value_for_value() {
 
 #[test]
 fn interpolation_is_exact_at_nodes_linear_between_and_holds_the_edges() {
-    let p = Propeller::apc_9x45mr();
+    let p = tiltlab::formats::propeller_csv::apc_9x45mr();
     let PropellerKind::Table(t) = &p.kind else {
         panic!("table expected")
     };
@@ -100,7 +100,7 @@ fn interpolation_is_exact_at_nodes_linear_between_and_holds_the_edges() {
 
 fn err_of(bytes: &[u8]) -> String {
     match parse_per3(bytes, "bad.dat") {
-        Err(e @ ModelError::PropellerData { .. }) => e.to_string(),
+        Err(e) if e.file.is_some() && e.line.is_some() => e.to_string(),
         Ok(t) => panic!(
             "expected a data error, got a table of {} blocks",
             t.blocks.len()
@@ -156,23 +156,26 @@ fn eight_column_per3_files_parse_too() {
 
 #[test]
 fn csv_tables_parse_in_any_row_order_and_reject_bad_cells() {
-    let t = PropellerTable::from_csv(
+    let t = tiltlab::formats::propeller_csv::read(
         "rpm,j,ct,cp\n2000,0.1,0.10,0.04\n1000,0,0.12,0.05\n2000,0,0.11,0.045\n",
         "t.csv",
     )
     .unwrap();
     assert_eq!(t.blocks.len(), 2);
     assert_eq!(t.blocks[1].j, vec![0.0, 0.1]);
-    let e = PropellerTable::from_csv("rpm,j,ct,cp\n1000,0,inf,0.05\n", "t.csv")
+    let e = tiltlab::formats::propeller_csv::read("rpm,j,ct,cp\n1000,0,inf,0.05\n", "t.csv")
         .unwrap_err()
         .to_string();
     assert!(e.contains("line 2") && e.contains("ct"), "{e}");
-    let e = PropellerTable::from_csv("rpm,j,thrust\n", "t.csv")
+    let e = tiltlab::formats::propeller_csv::read("rpm,j,thrust\n", "t.csv")
         .unwrap_err()
         .to_string();
     assert!(e.contains("rpm,j,ct,cp"), "{e}");
-    let e = PropellerTable::from_csv("rpm,j,ct,cp\n1000,0,0.1,0.05\n1000,0,0.1,0.05\n", "t.csv")
-        .unwrap_err()
-        .to_string();
+    let e = tiltlab::formats::propeller_csv::read(
+        "rpm,j,ct,cp\n1000,0,0.1,0.05\n1000,0,0.1,0.05\n",
+        "t.csv",
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("strictly increase"), "{e}");
 }

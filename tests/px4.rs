@@ -6,11 +6,11 @@
 use std::process::Command;
 
 use proptest::prelude::*;
-use tiltlab::physics::presets::Preset;
-use tiltlab::physics::px4::{
+use tiltlab::formats::px4::{
     export_params, parse_params, rotors, rotors_from_params, tilt_and_spin,
 };
-use tiltlab::physics::{Propeller, Spin, Vehicle};
+use tiltlab::physics::presets::Preset;
+use tiltlab::physics::{Spin, Vehicle};
 
 fn round_trip(v: &Vehicle) -> Vec<(glam::DVec3, f64, f64, Spin)> {
     let text = export_params(&rotors(v, &[5000.0; 64][..v.motors.len()]), "test");
@@ -41,21 +41,24 @@ fn check(v: &Vehicle) {
 #[test]
 fn presets_round_trip() {
     for p in Preset::ALL {
-        check(&p.apc_vehicle());
+        check(&p.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr()));
     }
 }
 
 #[test]
 fn px4_sign_conventions() {
     // An untilted counter-clockwise rotor: axis (0, 0, -1), KM > 0 (PX4: positive for CCW).
-    let v = Preset::Normal.apc_vehicle();
+    let v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     let r = rotors(&v, &[5000.0; 4]);
     assert_eq!(r[2].axis.to_array(), [0.0, 0.0, -1.0]);
     assert!(r[2].km > 0.0 && r[0].km < 0.0);
     // KM is the torque-to-thrust ratio CP D / (2 pi CT): about 0.014 m for this propeller.
     assert!((r[2].km - 0.0453 * 0.2286 / (std::f64::consts::TAU * 0.1150)).abs() < 1e-12);
     // The V-tail's M2 leans right: +y axis component.
-    let r = rotors(&Preset::VTail.apc_vehicle(), &[5000.0; 4]);
+    let r = rotors(
+        &Preset::VTail.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr()),
+        &[5000.0; 4],
+    );
     assert!(r[1].axis.y > 0.49 && r[3].axis.y < -0.49);
 }
 
@@ -65,7 +68,7 @@ proptest! {
     fn random_geometries_round_trip(
         motors in proptest::collection::vec((-0.5f64..0.5, -0.5f64..0.5, -0.1f64..0.1, -60f64..60.0, -60f64..60.0, any::<bool>()), 1..9)
     ) {
-        let prop = Propeller::apc_9x45mr();
+        let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
         let mut v = Preset::Normal.vehicle(&prop);
         v.motors = motors.iter().map(|&(x, y, z, bx, by, cw)| tiltlab::physics::Motor {
             position_body_m: glam::DVec3::new(x, y, z),
@@ -105,13 +108,13 @@ fn the_cli_round_trip_keeps_geometry() {
         "{}",
         String::from_utf8_lossy(&back.stderr)
     );
-    let back = tiltlab::physics::scenario::ScenarioFile::from_toml(
+    let back = tiltlab::formats::scenario::ScenarioFile::from_toml(
         &String::from_utf8(back.stdout).unwrap(),
     )
     .unwrap()
     .to_scenario(None)
     .unwrap();
-    let orig = Preset::Dihedral.apc_vehicle();
+    let orig = Preset::Dihedral.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     for (a, b) in orig.motors.iter().zip(&back.vehicle.motors) {
         assert!((a.position_body_m - b.position_body_m).length() < 1e-12);
         assert!(

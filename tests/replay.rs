@@ -1,13 +1,13 @@
-//! The validation workflow (physics::replay): bench calibration, flight-log
+//! The validation workflow (studies::replay, formats::flight_log and bench_csv): bench calibration, flight-log
 //! parsing, replay through the simulator and the divergence per angle.
 
-use tiltlab::physics::experiments::{self, Experiment};
+use tiltlab::formats::bench_csv::Calibration;
+use tiltlab::formats::flight_log::{throttle_from_pwm_us, CommandKind, FlightLog, LogRow};
+use tiltlab::formats::scenario::ScenarioFile;
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::replay::{
-    self, throttle_from_pwm_us, Calibration, CommandKind, Corrections, FlightLog, LogRow,
-};
-use tiltlab::physics::scenario::{Scenario, ScenarioFile};
-use tiltlab::physics::Propeller;
+use tiltlab::physics::run::Scenario;
+use tiltlab::studies::experiments::{self, Experiment};
+use tiltlab::studies::replay::{self, Corrections};
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/validation");
 
@@ -44,7 +44,7 @@ fn shipped_example_files_are_what_the_generator_writes() {
 fn bench_table_is_the_propeller_static_thrust_at_the_made_up_esc_speeds() {
     let cal = Calibration::from_csv(&read("bench.csv"), "bench.csv").unwrap();
     assert_eq!(cal.points.len(), 10);
-    let prop = Propeller::apc_9x45mr();
+    let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
     for (t, f) in &cal.points {
         let want = prop.static_thrust_n(1.225, replay::EXAMPLE_RPM_PER_PCT * t);
         assert_eq!(*f, want, "throttle {t}");
@@ -148,7 +148,11 @@ fn the_papers_corrections_recover_a_mismatched_vehicle() {
 fn a_log_written_from_a_scenario_run_replays_to_zero() {
     // Independent of the example generator: the paper's V-tail yaw run,
     // logged every step as rpm with its attitude.
-    let sc = experiments::scenario(Preset::VTail, Experiment::Yaw, &Propeller::apc_9x45mr());
+    let sc = experiments::scenario(
+        Preset::VTail,
+        Experiment::Yaw,
+        &tiltlab::formats::propeller_csv::apc_9x45mr(),
+    );
     let (records, _) = sc.run_collect(1).unwrap();
     let log = FlightLog {
         kind: CommandKind::Rpm,

@@ -10,7 +10,7 @@ mod common;
 use common::*;
 use glam::DVec3;
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::scenario::BaseRpm;
+use tiltlab::physics::run::BaseRpm;
 use tiltlab::physics::{Environment, State};
 
 fn end_state(dt: f64) -> State {

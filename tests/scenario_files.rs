@@ -1,10 +1,10 @@
 //! Scenario files: the issue's example runs as is, bad values are refused
 //! with the key named, and a printed scenario reads back to the same one.
 
-use tiltlab::physics::experiments::{self, Experiment};
+use tiltlab::formats::scenario::ScenarioFile;
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::propeller::Propeller;
-use tiltlab::physics::scenario::{Scenario, ScenarioFile};
+use tiltlab::physics::run::Scenario;
+use tiltlab::studies::experiments::{self, Experiment};
 
 const EXAMPLE: &str = include_str!("../scenarios/issue_example.toml");
 
@@ -169,17 +169,18 @@ fn the_table_propeller_is_named_by_data() {
 
 #[test]
 fn printed_scenarios_read_back_identically() {
-    let prop = Propeller::apc_9x45mr();
+    let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
     for p in Preset::ALL {
         for e in Experiment::ALL {
             let sc = experiments::scenario(p, e, &prop);
-            let text = sc.to_file().to_toml();
+            let text = tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml();
             let back = parse(&text).unwrap_or_else(|err| panic!("{p:?} {e:?}: {err}\n{text}"));
             assert_eq!(back, sc, "{p:?} {e:?}");
         }
     }
     let sc = parse(EXAMPLE).unwrap();
-    let back = parse(&sc.to_file().to_toml()).unwrap();
+    let back =
+        parse(&tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml()).unwrap();
     assert_eq!(back.vehicle, sc.vehicle);
     assert_eq!(back.run, sc.run);
 }
@@ -213,7 +214,8 @@ fn the_controlled_vtail_example_flies_its_setpoints() {
     let climb = at(5.5).position_nav_m.z - records.last().unwrap().state.position_nav_m.z;
     assert!((climb - 2.0).abs() < 0.2, "climb {climb}");
     // Printed and read back, the controller and setpoints survive.
-    let back = parse(&sc.to_file().to_toml()).unwrap();
+    let back =
+        parse(&tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml()).unwrap();
     assert_eq!(back.controller, sc.controller);
     assert_eq!(back.run, sc.run);
 }

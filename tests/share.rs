@@ -49,13 +49,13 @@ fn a_scenario_file_opens_in_the_app() {
         .unwrap()
         .stdout;
     let sc =
-        tiltlab::physics::scenario::ScenarioFile::from_toml(std::str::from_utf8(&text).unwrap())
+        tiltlab::formats::scenario::ScenarioFile::from_toml(std::str::from_utf8(&text).unwrap())
             .unwrap()
             .to_scenario(None)
             .unwrap();
     let config = LiveConfig::from_scenario(&sc).unwrap();
     assert_eq!(config.preset, "dihedral");
-    let hexa = tiltlab::physics::scenario::ScenarioFile::from_toml(include_str!(
+    let hexa = tiltlab::formats::scenario::ScenarioFile::from_toml(include_str!(
         "../scenarios/issue_example.toml"
     ))
     .unwrap()

@@ -7,8 +7,7 @@ mod common;
 
 use common::*;
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::propeller::Propeller;
-use tiltlab::physics::scenario::BaseRpm;
+use tiltlab::physics::run::BaseRpm;
 use tiltlab::physics::trim::trim;
 use tiltlab::physics::{Environment, ModelError};
 
@@ -38,7 +37,7 @@ fn constant_coefficient_hover_drifts_less_than_a_micrometre_in_one_second() {
 fn table_trim_cancels_weight_and_moments() {
     let env = Environment::default();
     for preset in Preset::ALL {
-        let v = preset.apc_vehicle();
+        let v = preset.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
         let t = trim(&v, &env).unwrap();
         let weight = v.mass_kg * env.gravity_m_s2;
         assert!(
@@ -62,13 +61,28 @@ fn table_trim_cancels_weight_and_moments() {
 #[test]
 fn normal_and_dihedral_trim_equal_speeds_vtail_needs_faster_rear_motors() {
     let env = Environment::default();
-    let n = trim(&Preset::Normal.apc_vehicle(), &env).unwrap().rpm;
+    let n = trim(
+        &Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr()),
+        &env,
+    )
+    .unwrap()
+    .rpm;
     assert!(n.iter().all(|r| (r - n[0]).abs() < 1e-6));
-    let d = trim(&Preset::Dihedral.apc_vehicle(), &env).unwrap().rpm;
+    let d = trim(
+        &Preset::Dihedral.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr()),
+        &env,
+    )
+    .unwrap()
+    .rpm;
     assert!(d.iter().all(|r| (r - d[0]).abs() < 1e-6));
     // Tilted axes lose cos(tilt) of their thrust upward, so the dihedral spins faster.
     assert!(d[0] > n[0]);
-    let v = trim(&Preset::VTail.apc_vehicle(), &env).unwrap().rpm;
+    let v = trim(
+        &Preset::VTail.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr()),
+        &env,
+    )
+    .unwrap()
+    .rpm;
     assert!((v[1] - v[3]).abs() < 1e-6 && (v[0] - v[2]).abs() < 1e-6);
     assert!(v[1] > v[0], "rear {} should exceed front {}", v[1], v[0]);
 }
@@ -76,7 +90,7 @@ fn normal_and_dihedral_trim_equal_speeds_vtail_needs_faster_rear_motors() {
 #[test]
 fn no_trim_is_reported_when_the_axes_cannot_cancel_a_side_force() {
     // Every axis leans forward 20 deg: the net thrust always has a forward part.
-    let mut v = Preset::Normal.vehicle(&Propeller::apc_9x45mr());
+    let mut v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     for m in &mut v.motors {
         m.tilt_y_rad = 20f64.to_radians();
     }
@@ -88,7 +102,7 @@ fn no_trim_is_reported_when_the_axes_cannot_cancel_a_side_force() {
 
 #[test]
 fn single_motor_off_centre_has_no_trim() {
-    let mut v = Preset::Normal.apc_vehicle();
+    let mut v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     v.motors.truncate(1);
     assert!(matches!(
         trim(&v, &Environment::default()),

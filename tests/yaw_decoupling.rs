@@ -7,13 +7,15 @@
 mod common;
 
 use common::*;
-use tiltlab::physics::experiments::{self, Experiment};
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::propeller::Propeller;
+use tiltlab::studies::experiments::{self, Experiment};
 
 #[test]
 fn normal_quad_yaw_input_gives_no_roll_or_pitch() {
-    for prop in [Propeller::apc_9x45mr(), constant_prop()] {
+    for prop in [
+        tiltlab::formats::propeller_csv::apc_9x45mr(),
+        constant_prop(),
+    ] {
         let sc = experiments::scenario(Preset::Normal, Experiment::Yaw, &prop);
         let records = run(&sc);
         let last = records.last().unwrap();

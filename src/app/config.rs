@@ -7,7 +7,6 @@ use serde::{Deserialize, Serialize};
 use crate::physics::presets::{
     Preset, ARM_M, INERTIA_KG_M2, MASS_KG, MOTOR_LAYOUT, ROTOR_INERTIA_KG_M2,
 };
-use crate::physics::propeller::Propeller;
 use crate::physics::vehicle::{Environment, Motor, Options, Spin, Vehicle, MAX_TILT_DEG};
 use crate::physics::ModelError;
 
@@ -150,7 +149,7 @@ impl LiveConfig {
             ));
         }
         crate::physics::error::finite("base_rpm", self.base_rpm)?;
-        let prop = Propeller::apc_9x45mr();
+        let prop = crate::formats::propeller_csv::apc_9x45mr();
         let mut motors = Vec::new();
         for (i, (m, &(p, _))) in self.motors.iter().zip(MOTOR_LAYOUT.iter()).enumerate() {
             for k in 0..2 {
@@ -411,7 +410,7 @@ impl LiveConfig {
 
     /// A configuration from a scenario file, when the app can fly it
     /// (four motors on the paper's layout, any tilts, spins and speeds).
-    pub fn from_scenario(sc: &crate::physics::scenario::Scenario) -> Result<LiveConfig, String> {
+    pub fn from_scenario(sc: &crate::physics::run::Scenario) -> Result<LiveConfig, String> {
         let v = &sc.vehicle;
         if v.motors.len() != MOTOR_LAYOUT.len() {
             return Err(format!(
@@ -446,8 +445,8 @@ impl LiveConfig {
             wind_nav_m_s: sc.environment.wind_nav_m_s.to_array(),
         };
         match &sc.run.base_rpm {
-            crate::physics::scenario::BaseRpm::Values(r) => config.set_rpm_commands(r),
-            crate::physics::scenario::BaseRpm::Trim => {
+            crate::physics::run::BaseRpm::Values(r) => config.set_rpm_commands(r),
+            crate::physics::run::BaseRpm::Trim => {
                 if let Ok(t) = crate::physics::trim::trim(v, &sc.environment) {
                     config.set_rpm_commands(&t.rpm);
                 }

@@ -9,11 +9,11 @@ use serde::Serialize;
 
 use crate::app::config::{ConfigPatch, LiveConfig};
 use crate::physics::control::{Controller, Gains, Sticks};
-use crate::physics::experiments::{self, Experiment, PEAK_WINDOW_S};
 use crate::physics::presets::{Preset, VTAIL_YAW_MASS_KG};
-use crate::physics::scenario::RunSpec;
+use crate::physics::run::RunSpec;
 use crate::physics::trim::trim;
 use crate::physics::{Environment, Inputs, MotorOutput, Simulator, State, Vehicle};
+use crate::studies::experiments::{self, Experiment, PEAK_WINDOW_S};
 
 /// Fixed physics step, s (MODEL.md default).
 pub const DT_S: f64 = 0.001;
@@ -463,7 +463,11 @@ impl LiveSim {
             }
             self.ghosts.clear();
             for p in presets {
-                self.add_ghost(p.label(), Some(p), p.apc_vehicle())?;
+                self.add_ghost(
+                    p.label(),
+                    Some(p),
+                    p.vehicle(&crate::formats::propeller_csv::apc_9x45mr()),
+                )?;
             }
         }
         if patch.reset == Some(true) {
@@ -516,7 +520,7 @@ impl LiveSim {
         let sc = experiments::scenario(
             Preset::Normal,
             experiment,
-            &crate::physics::Propeller::apc_9x45mr(),
+            &crate::formats::propeller_csv::apc_9x45mr(),
         );
         self.reset();
         self.manoeuvre = Some(Manoeuvre {
@@ -645,7 +649,7 @@ impl LiveSim {
 
     /// The current configuration as a scenario file (10 s at the current commands).
     pub fn scenario_toml(&self) -> Result<String, String> {
-        let sc = crate::physics::scenario::Scenario {
+        let sc = crate::physics::run::Scenario {
             name: format!("tiltlab-{}", self.config.preset),
             vehicle: self.sim.vehicle().clone(),
             environment: *self.sim.environment(),
@@ -654,15 +658,15 @@ impl LiveSim {
             run: RunSpec {
                 duration_s: 10.0,
                 dt_s: DT_S,
-                base_rpm: crate::physics::scenario::BaseRpm::Values(self.config.rpm_commands()),
+                base_rpm: crate::physics::run::BaseRpm::Values(self.config.rpm_commands()),
                 steps: vec![],
                 disturbances: vec![],
                 setpoints: vec![],
             },
         };
-        let text = sc.to_file().to_toml();
+        let text = crate::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml();
         // Check it reads back before offering it.
-        crate::physics::scenario::ScenarioFile::from_toml(&text)
+        crate::formats::scenario::ScenarioFile::from_toml(&text)
             .and_then(|f| f.to_scenario(None))
             .map_err(|e| e.to_string())?;
         Ok(text)

@@ -14,8 +14,8 @@ use eframe::egui_wgpu::wgpu;
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 
-use crate::physics::experiments::Experiment;
 use crate::physics::presets::Preset;
+use crate::studies::experiments::Experiment;
 use camera::{render_from_nav, OrbitCamera};
 use config::LiveConfig;
 use live::LiveSim;
@@ -157,7 +157,7 @@ impl TiltlabApp {
 
     /// Opens a dropped or chosen scenario file.
     pub fn open_scenario_text(&mut self, name: &str, text: &str) {
-        let result = crate::physics::scenario::ScenarioFile::from_toml(text)
+        let result = crate::formats::scenario::ScenarioFile::from_toml(text)
             .and_then(|f| f.to_scenario(None))
             .map_err(|e| e.to_string())
             .and_then(|sc| LiveConfig::from_scenario(&sc));

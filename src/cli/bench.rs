@@ -2,10 +2,9 @@
 
 use std::time::Instant;
 
-use tiltlab::physics::experiments::{self, Experiment};
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::propeller::Propeller;
-use tiltlab::physics::scenario::{BaseRpm, Pulse};
+use tiltlab::physics::run::{BaseRpm, Pulse};
+use tiltlab::studies::experiments::{self, Experiment};
 
 /// Runs in the sweep.
 pub const SWEEP_RUNS: usize = 10_000;
@@ -13,7 +12,7 @@ pub const SWEEP_RUNS: usize = 10_000;
 pub fn run(json: bool, threads: Option<usize>) -> Result<(), String> {
     let clock = std::time::Instant::now();
     let steps_per_s =
-        tiltlab::physics::bench::steps_per_second(5_000_000, &|| clock.elapsed().as_secs_f64());
+        tiltlab::studies::bench::steps_per_second(5_000_000, &|| clock.elapsed().as_secs_f64());
 
     let threads_used = threads.unwrap_or(0);
     let start = Instant::now();
@@ -57,8 +56,8 @@ pub fn run(json: bool, threads: Option<usize>) -> Result<(), String> {
 /// The sweep: V-tail rear tilt from 0 to 45 deg, each trimmed, then a 0.5 s
 /// run with the yaw pulse at 0.1 s; returns each run's peak yaw rate.
 pub fn sweep_runs(threads: usize) -> Result<Vec<f64>, String> {
-    let prop = Propeller::apc_9x45mr();
-    let results = tiltlab::sweep::map_indexed(SWEEP_RUNS, threads, |i| {
+    let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
+    let results = tiltlab::studies::sweep::map_indexed(SWEEP_RUNS, threads, |i| {
         let tilt_deg = 45.0 * i as f64 / (SWEEP_RUNS - 1) as f64;
         let mut sc = experiments::scenario(Preset::VTail, Experiment::Yaw, &prop);
         sc.vehicle.motors[1].tilt_x_rad = tilt_deg.to_radians();
@@ -73,7 +72,7 @@ pub fn sweep_runs(threads: usize) -> Result<Vec<f64>, String> {
         let mut peak = 0.0f64;
         sc.run(1, |r| {
             peak = peak.max(r.state.rate_body_rad_s.z.abs());
-            Ok::<(), ()>(())
+            Ok::<(), tiltlab::physics::ModelError>(())
         })
         .map(|_| peak)
         .map_err(|e| format!("sweep run {i} (tilt {tilt_deg} deg): {e}"))

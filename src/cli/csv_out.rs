@@ -1,88 +1,45 @@
-//! The run CSV: `t,x,y,z,vx,vy,vz,roll,pitch,yaw,p,q,r`, then per motor
-//! `mI_rpm,mI_j,mI_ct,mI_cp,mI_thrust,mI_torque,mI_v_axial`. Shortest
-//! round-trip decimals, so every f64 is written exactly.
+//! `tiltlab run --csv`: runs a scenario and writes the run CSV
+//! ([`tiltlab::formats::run_csv`]) to a file or standard output.
 
 use std::io::Write;
 use std::path::Path;
 
-use tiltlab::physics::scenario::{RunOutcome, Scenario};
-use tiltlab::physics::StepRecord;
+use tiltlab::formats::run_csv::{header, write_record};
+use tiltlab::physics::{ModelError, RunOutcome, Scenario};
 
-/// The header columns for `n` motors.
-pub fn header(n: usize) -> Vec<String> {
-    let mut h: Vec<String> = "t,x,y,z,vx,vy,vz,roll,pitch,yaw,p,q,r"
-        .split(',')
-        .map(String::from)
-        .collect();
-    for i in 1..=n {
-        for c in ["rpm", "j", "ct", "cp", "thrust", "torque", "v_axial"] {
-            h.push(format!("m{i}_{c}"));
-        }
-    }
-    h
+/// Why a run could not be written: the model refused it, or the output failed.
+enum RunCsvError {
+    Model(ModelError),
+    Io(std::io::Error),
 }
 
-/// Appends one record as a CSV line.
-pub fn write_record(line: &mut String, r: &StepRecord) {
-    use std::fmt::Write as _;
-    let s = &r.state;
-    let e = s.euler_rad();
-    let fields = [
-        r.t_s,
-        s.position_nav_m.x,
-        s.position_nav_m.y,
-        s.position_nav_m.z,
-        s.velocity_nav_m_s.x,
-        s.velocity_nav_m_s.y,
-        s.velocity_nav_m_s.z,
-        e.x,
-        e.y,
-        e.z,
-        s.rate_body_rad_s.x,
-        s.rate_body_rad_s.y,
-        s.rate_body_rad_s.z,
-    ];
-    for (k, v) in fields.iter().enumerate() {
-        if k > 0 {
-            line.push(',');
-        }
-        let _ = write!(line, "{v}");
+impl From<ModelError> for RunCsvError {
+    fn from(e: ModelError) -> Self {
+        Self::Model(e)
     }
-    for m in &r.motors {
-        for v in [
-            m.rpm,
-            m.j,
-            m.ct,
-            m.cp,
-            m.thrust_n,
-            m.torque_n_m,
-            m.v_axial_m_s,
-        ] {
-            let _ = write!(line, ",{v}");
-        }
-    }
-    line.push('\n');
 }
 
 /// Runs `sc` and writes the CSV to `path` (`-` for standard output).
 pub fn write_run(sc: &Scenario, path: &Path, every: u64) -> Result<RunOutcome, String> {
+    let io_err = |e: std::io::Error| format!("{}: {e}", path.display());
     let sink: Box<dyn Write> = if path.as_os_str() == "-" {
         Box::new(std::io::stdout().lock())
     } else {
-        Box::new(std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?)
+        Box::new(std::fs::File::create(path).map_err(io_err)?)
     };
     let mut out = std::io::BufWriter::new(sink);
-    let io_err = |e: std::io::Error| format!("{}: {e}", path.display());
     writeln!(out, "{}", header(sc.vehicle.motors.len()).join(",")).map_err(io_err)?;
     let mut line = String::new();
     let outcome = sc
         .run(every, |r| {
             line.clear();
             write_record(&mut line, r);
-            out.write_all(line.as_bytes())
+            out.write_all(line.as_bytes()).map_err(RunCsvError::Io)
         })
-        .map_err(|e| format!("{}: {e}", sc.name))?
-        .map_err(io_err)?;
+        .map_err(|e| match e {
+            RunCsvError::Model(e) => format!("{}: {e}", sc.name),
+            RunCsvError::Io(e) => io_err(e),
+        })?;
     out.flush().map_err(io_err)?;
     Ok(outcome)
 }

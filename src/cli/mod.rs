@@ -21,11 +21,10 @@ mod replay;
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
-use tiltlab::physics::experiments::{self, Experiment};
-use tiltlab::physics::per3::parse_per3;
+use tiltlab::formats::per3::parse_per3;
 use tiltlab::physics::presets::Preset;
-use tiltlab::physics::propeller::Propeller;
-use tiltlab::physics::scenario::Scenario;
+use tiltlab::physics::run::Scenario;
+use tiltlab::studies::experiments::{self, Experiment};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -186,7 +185,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
             if every == 0 {
                 return Err("--every: must be at least 1".into());
             }
-            let sc = Scenario::load(&scenario)?;
+            let sc = tiltlab::formats::scenario::load(&scenario).map_err(|e| e.to_string())?;
             let outcome = csv_out::write_run(&sc, &csv, every)?;
             if let Some(stop) = outcome.stopped {
                 return Err(format!(
@@ -206,11 +205,13 @@ pub fn run(cli: Cli) -> Result<(), String> {
                     "experiment `{experiment}`: expected hover, yaw, pitch, roll or disturbance"
                 )
             })?;
-            let sc = experiments::scenario(p, e, &Propeller::apc_9x45mr());
+            let sc = experiments::scenario(p, e, &tiltlab::formats::propeller_csv::apc_9x45mr());
             outln!(
                 "{}{}",
                 scenario_header(&sc),
-                sc.to_file().to_toml().trim_end()
+                tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc)
+                    .to_toml()
+                    .trim_end()
             );
             Ok(())
         }
@@ -223,8 +224,8 @@ pub fn run(cli: Cli) -> Result<(), String> {
             if !(hours.is_finite() && hours > 0.0 && hours <= 100.0) {
                 return Err(format!("--hours: must be within (0, 100], got {hours}"));
             }
-            let runs: Vec<_> = tiltlab::sweep::map_indexed(3, 0, |i| {
-                tiltlab::physics::bench::long_run(Preset::ALL[i], hours * 3600.0, controller)
+            let runs: Vec<_> = tiltlab::studies::sweep::map_indexed(3, 0, |i| {
+                tiltlab::studies::bench::long_run(Preset::ALL[i], hours * 3600.0, controller)
             });
             if json {
                 outln!(
@@ -260,10 +261,10 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Command::Px4 {
             command: Px4Command::Export { scenario },
         } => {
-            let sc = Scenario::load(&scenario)?;
+            let sc = tiltlab::formats::scenario::load(&scenario).map_err(|e| e.to_string())?;
             let rpm = sc.base_rpm().unwrap_or_default();
-            let rotors = tiltlab::physics::px4::rotors(&sc.vehicle, &rpm);
-            let text = tiltlab::physics::px4::export_params(
+            let rotors = tiltlab::formats::px4::rotors(&sc.vehicle, &rpm);
+            let text = tiltlab::formats::px4::export_params(
                 &rotors,
                 &format!("from {} (KM at the run's base speeds)", scenario.display()),
             );
@@ -277,7 +278,12 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 .map_err(|e| format!("{}: {e}", params.display()))?;
             let sc = px4_import(&text).map_err(|e| format!("{}: {e}", params.display()))?;
             outln!("# Imported by tiltlab px4 import from {}: geometry and spins from PX4,\n# mass and inertia from the paper's Table 1, APC 9x4.5MR table, trim.", params.display());
-            outln!("{}", sc.to_file().to_toml().trim_end());
+            outln!(
+                "{}",
+                tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc)
+                    .to_toml()
+                    .trim_end()
+            );
             Ok(())
         }
         Command::Propeller {
@@ -302,7 +308,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 note.push('\n');
                 note.push_str(&source_note);
             }
-            std::fs::write(&out, table.to_csv(&note))
+            std::fs::write(&out, tiltlab::formats::propeller_csv::write(&table, &note))
                 .map_err(|e| format!("{}: {e}", out.display()))?;
             Ok(())
         }
@@ -357,7 +363,7 @@ fn sweep(preset: &str, tilt: &str, max_rpm: f64, json: bool) -> Result<(), Strin
         ));
     }
     let tilts = parse_range(tilt)?;
-    let points = tiltlab::physics::effectiveness::tilt_sweep(p, &tilts, max_rpm, 0);
+    let points = tiltlab::studies::sweep::tilt_sweep(p, &tilts, max_rpm, 0);
     let mut rows = Vec::new();
     for (t, r) in tilts.iter().zip(points) {
         match r {
@@ -406,5 +412,5 @@ fn sweep(preset: &str, tilt: &str, max_rpm: f64, json: bool) -> Result<(), Strin
 
 /// `tiltlab px4 import`: the scenario of a PX4 parameter file.
 pub fn px4_import(text: &str) -> Result<Scenario, String> {
-    tiltlab::physics::px4::scenario_from_params(text).map_err(|e| e.to_string())
+    tiltlab::formats::px4::scenario_from_params(text).map_err(|e| e.to_string())
 }

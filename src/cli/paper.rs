@@ -6,14 +6,13 @@ use std::path::Path;
 
 use plotters::prelude::*;
 use serde_json::json;
-use tiltlab::physics::experiments::{
+use tiltlab::physics::presets::Preset;
+use tiltlab::physics::StepRecord;
+use tiltlab::studies::experiments::{
     self, manoeuvre_peak_rate, Experiment, PaperRatios, PEAK_WINDOW_S,
 };
-use tiltlab::physics::presets::Preset;
-use tiltlab::physics::propeller::Propeller;
-use tiltlab::physics::StepRecord;
 
-use super::csv_out;
+use tiltlab::formats::run_csv;
 
 /// One finished run of the paper's set.
 pub struct PaperRun {
@@ -26,7 +25,7 @@ pub struct PaperRun {
 
 /// Runs every preset on every experiment with the APC table.
 pub fn run_all() -> Result<Vec<PaperRun>, String> {
-    let prop = Propeller::apc_9x45mr();
+    let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
     let mut runs = Vec::new();
     for preset in Preset::ALL {
         for experiment in Experiment::ALL {
@@ -135,10 +134,10 @@ pub fn run(out: &Path, json_out: bool) -> Result<(), String> {
 
 fn write_csv(path: &Path, r: &PaperRun) -> Result<(), String> {
     let n = r.records.first().map_or(0, |x| x.motors.len());
-    let mut text = csv_out::header(n).join(",");
+    let mut text = run_csv::header(n).join(",");
     text.push('\n');
     for rec in &r.records {
-        csv_out::write_record(&mut text, rec);
+        run_csv::write_record(&mut text, rec);
     }
     std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
 }
@@ -297,7 +296,11 @@ fn write_figures(out: &Path, runs: &[PaperRun]) -> Result<Vec<String>, String> {
     ];
     let mut figs = figs;
     // Beyond the paper: the V-tail pitch input with the paper's spins and with every spin reversed.
-    let mut reversed = experiments::scenario(Preset::VTail, Pitch, &Propeller::apc_9x45mr());
+    let mut reversed = experiments::scenario(
+        Preset::VTail,
+        Pitch,
+        &tiltlab::formats::propeller_csv::apc_9x45mr(),
+    );
     for m in &mut reversed.vehicle.motors {
         m.spin = m.spin.reversed();
     }

@@ -2,10 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use tiltlab::physics::replay::{
-    self, Calibration, Corrections, FlightLog, ReplayRow, ReplaySummary,
-};
-use tiltlab::physics::scenario::Scenario;
+use tiltlab::formats::bench_csv::Calibration;
+use tiltlab::formats::flight_log::FlightLog;
+use tiltlab::studies::replay::{self, Corrections, ReplayRow, ReplaySummary};
 
 fn read_text(path: &Path) -> Result<String, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -70,7 +69,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<(ReplaySummary, Vec<ReplayRow>), String> {
-    let sc = Scenario::load(&a.scenario)?;
+    let sc = tiltlab::formats::scenario::load(&a.scenario).map_err(|e| e.to_string())?;
     let log_text = read_text(&a.log)?;
     let log =
         FlightLog::from_csv(&log_text, &a.log.display().to_string()).map_err(|e| e.to_string())?;

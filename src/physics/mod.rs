@@ -2,24 +2,20 @@
 //!
 //! Everything here is f64 and SI units; names carry units and frames
 //! (`thrust_n`, `rate_body_rad_s`, `world_from_body`). This module depends on
-//! no UI, GPU or web crate, so it builds and tests with the viewer off.
+//! no UI, GPU or web crate, and on nothing above it in this crate (formats,
+//! studies, app, cli), so it builds and tests with the viewer off.
 //!
 //! Frames: navigation n is NED (x north, y east, z down, gravity `+g` on z);
 //! body b is FRD (x forward, y right, z down) with its origin at the centre
 //! of gravity. Attitude is the unit quaternion `nav_from_body`.
 
-pub mod bench;
 pub mod control;
 pub mod dynamics;
 pub mod effectiveness;
 pub mod error;
-pub mod experiments;
-pub mod per3;
 pub mod presets;
 pub mod propeller;
-pub mod px4;
-pub mod replay;
-pub mod scenario;
+pub mod run;
 pub mod sim;
 pub mod trim;
 pub mod vehicle;
@@ -27,5 +23,6 @@ pub mod vehicle;
 pub use dynamics::{MotorOutput, State, Wrench};
 pub use error::ModelError;
 pub use propeller::{Coefficients, Propeller, PropellerTable};
+pub use run::{RunOutcome, RunSpec, Scenario};
 pub use sim::{Inputs, Simulator, StepRecord};
 pub use vehicle::{Environment, Motor, Spin, Vehicle};

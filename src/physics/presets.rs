@@ -103,11 +103,6 @@ impl Preset {
             options: Options::default(),
         }
     }
-
-    /// The Table 1 vehicle with the shipped APC 9x4.5MR table.
-    pub fn apc_vehicle(self) -> Vehicle {
-        self.vehicle(&Propeller::apc_9x45mr())
-    }
 }
 
 /// Paper motor order: (unit position (x, y) in arms, spin). M1 front-right,

@@ -3,7 +3,7 @@
 
 use tiltlab::physics::presets::Preset;
 use tiltlab::physics::propeller::{Propeller, PropellerKind};
-use tiltlab::physics::scenario::{BaseRpm, RunSpec, Scenario};
+use tiltlab::physics::run::{BaseRpm, RunSpec, Scenario};
 use tiltlab::physics::{Environment, State, StepRecord, Vehicle};
 
 /// The paper's nominal constant coefficients (the example file).

@@ -10,7 +10,7 @@ use glam::DVec3;
 use crate::physics::dynamics::State;
 use crate::physics::presets::{Preset, VTAIL_YAW_MASS_KG};
 use crate::physics::propeller::Propeller;
-use crate::physics::scenario::{BaseRpm, Disturbance, Pulse, RunSpec, Scenario};
+use crate::physics::run::{BaseRpm, Disturbance, Pulse, RunSpec, Scenario};
 use crate::physics::sim::StepRecord;
 use crate::physics::vehicle::Environment;
 
@@ -173,7 +173,7 @@ pub fn run(
     preset: Preset,
     experiment: Experiment,
     propeller: &Propeller,
-) -> Result<(Vec<StepRecord>, crate::physics::scenario::RunOutcome), crate::physics::ModelError> {
+) -> Result<(Vec<StepRecord>, crate::physics::run::RunOutcome), crate::physics::ModelError> {
     scenario(preset, experiment, propeller).run_collect(1)
 }
 

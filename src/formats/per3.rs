@@ -6,6 +6,7 @@
 //! Some blocks end with a row of V and J only (past zero thrust); it has no
 //! coefficients and is skipped. Any other short or non-numeric row is an error.
 
+use crate::formats::FormatError;
 use crate::physics::error::ModelError;
 use crate::physics::propeller::{PropellerTable, RpmBlock};
 
@@ -13,12 +14,8 @@ use crate::physics::propeller::{PropellerTable, RpmBlock};
 /// A block being read: (rpm, header line, rows of (J, CT, CP)).
 type OpenBlock = Option<(f64, usize, Vec<(f64, f64, f64)>)>;
 
-pub fn parse_per3(bytes: &[u8], source: &str) -> Result<PropellerTable, ModelError> {
-    let err = |line: usize, message: String| ModelError::PropellerData {
-        source_name: source.to_owned(),
-        line,
-        message,
-    };
+pub fn parse_per3(bytes: &[u8], source: &str) -> Result<PropellerTable, FormatError> {
+    let err = |line: usize, message: String| FormatError::line(source, line, message);
     let text = std::str::from_utf8(bytes).map_err(|e| {
         let line = bytes[..e.valid_up_to()]
             .iter()
@@ -29,7 +26,7 @@ pub fn parse_per3(bytes: &[u8], source: &str) -> Result<PropellerTable, ModelErr
     })?;
     let mut blocks: Vec<RpmBlock> = Vec::new();
     let mut current: OpenBlock = None;
-    let finish = |cur: OpenBlock, blocks: &mut Vec<RpmBlock>| -> Result<(), ModelError> {
+    let finish = |cur: OpenBlock, blocks: &mut Vec<RpmBlock>| -> Result<(), FormatError> {
         if let Some((rpm, line, rows)) = cur {
             if rows.is_empty() {
                 return Err(err(
@@ -39,7 +36,7 @@ pub fn parse_per3(bytes: &[u8], source: &str) -> Result<PropellerTable, ModelErr
             }
             let block = RpmBlock::new(rpm, rows, source).map_err(|e| match e {
                 ModelError::PropellerData { message, .. } => err(line, message),
-                other => other,
+                other => other.into(),
             })?;
             blocks.push(block);
         }
@@ -95,7 +92,7 @@ pub fn parse_per3(bytes: &[u8], source: &str) -> Result<PropellerTable, ModelErr
                 ),
             ));
         }
-        let cell = |k: usize, name: &str| -> Result<f64, ModelError> {
+        let cell = |k: usize, name: &str| -> Result<f64, FormatError> {
             let x: f64 = tokens[k].parse().map_err(|_| {
                 err(
                     line_no,
@@ -117,5 +114,5 @@ pub fn parse_per3(bytes: &[u8], source: &str) -> Result<PropellerTable, ModelErr
         rows.push((j, ct, cp));
     }
     finish(current.take(), &mut blocks)?;
-    PropellerTable::new(blocks, source)
+    Ok(PropellerTable::new(blocks, source)?)
 }

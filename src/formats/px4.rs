@@ -15,7 +15,13 @@ use std::collections::BTreeMap;
 
 use glam::DVec3;
 
-use crate::physics::error::ModelError;
+use crate::formats::FormatError;
+use crate::physics::presets::Preset;
+use crate::physics::run::{RunSpec, Scenario};
+use crate::physics::{Environment, State};
+
+/// How long the imported scenario hovers, s (as `tiltlab scenario PRESET hover`).
+pub const HOVER_RUN_S: f64 = 2.0;
 use crate::physics::vehicle::{Spin, Vehicle};
 
 /// One rotor as PX4 describes it.
@@ -72,16 +78,19 @@ pub fn export_params(rotors: &[Px4Rotor], comment: &str) -> String {
     out
 }
 
-fn bad(line: usize, message: String) -> ModelError {
-    ModelError::Invalid {
-        field: format!("line {line}"),
+fn bad(line: usize, message: String) -> FormatError {
+    FormatError {
+        file: None,
+        line: None,
+        column: None,
+        key: Some(format!("line {line}")),
         message,
     }
 }
 
 /// Parses PX4 parameters: QGroundControl files, `param set NAME VALUE`
 /// lines, or `NAME VALUE` / `NAME=VALUE` pairs. Unknown parameters are ignored.
-pub fn parse_params(text: &str) -> Result<BTreeMap<String, f64>, ModelError> {
+pub fn parse_params(text: &str) -> Result<BTreeMap<String, f64>, FormatError> {
     let mut params = BTreeMap::new();
     for (idx, raw) in text.lines().enumerate() {
         let line_no = idx + 1;
@@ -117,8 +126,8 @@ pub fn parse_params(text: &str) -> Result<BTreeMap<String, f64>, ModelError> {
 }
 
 /// The rotors described by parsed parameters.
-pub fn rotors_from_params(params: &BTreeMap<String, f64>) -> Result<Vec<Px4Rotor>, ModelError> {
-    let field = |name: String| ModelError::invalid(name, "missing");
+pub fn rotors_from_params(params: &BTreeMap<String, f64>) -> Result<Vec<Px4Rotor>, FormatError> {
+    let field = |name: String| FormatError::key(name, "missing");
     let count = *params
         .get("CA_ROTOR_COUNT")
         .ok_or_else(|| field("CA_ROTOR_COUNT".into()))?;
@@ -126,7 +135,7 @@ pub fn rotors_from_params(params: &BTreeMap<String, f64>) -> Result<Vec<Px4Rotor
         && count <= crate::physics::vehicle::MAX_MOTORS as f64
         && count.fract() == 0.0)
     {
-        return Err(ModelError::invalid(
+        return Err(FormatError::key(
             "CA_ROTOR_COUNT",
             format!(
                 "must be a whole number from 1 to {}, got {count}",
@@ -147,7 +156,7 @@ pub fn rotors_from_params(params: &BTreeMap<String, f64>) -> Result<Vec<Px4Rotor
         );
         let km = get("KM").unwrap_or(0.05);
         if !(axis.z < 0.0) {
-            return Err(ModelError::invalid(
+            return Err(FormatError::key(
                 format!("CA_ROTOR{n}_AZ"),
                 format!("the thrust axis must point up (negative z), got {}", axis.z),
             ));
@@ -173,14 +182,18 @@ pub fn tilt_and_spin(r: &Px4Rotor) -> (f64, f64, Spin) {
 
 /// A scenario from a PX4 parameter file: the geometry and spins from PX4,
 /// the paper's Table 1 mass and inertia, the APC 9x4.5MR table, from trim.
-pub fn scenario_from_params(text: &str) -> Result<crate::physics::scenario::Scenario, ModelError> {
-    use crate::physics::experiments::{self, Experiment};
-    use crate::physics::presets::Preset;
+pub fn scenario_from_params(text: &str) -> Result<Scenario, FormatError> {
     let params = parse_params(text)?;
     let rotors = rotors_from_params(&params)?;
-    let prop = crate::physics::Propeller::apc_9x45mr();
-    let mut sc = experiments::scenario(Preset::Normal, Experiment::Hover, &prop);
-    sc.name = "px4-import".into();
+    let prop = crate::formats::propeller_csv::apc_9x45mr();
+    let mut sc = Scenario {
+        name: "px4-import".into(),
+        vehicle: Preset::Normal.vehicle(&prop),
+        environment: Environment::default(),
+        initial: State::default(),
+        controller: None,
+        run: RunSpec::hover(HOVER_RUN_S),
+    };
     sc.vehicle.motors = rotors
         .iter()
         .map(|r| {

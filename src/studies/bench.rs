@@ -12,7 +12,7 @@ use crate::physics::vehicle::Environment;
 /// uncontrolled V-tail never diverges.
 pub fn steps_per_second(min_steps: u64, clock_s: &dyn Fn() -> f64) -> f64 {
     let env = Environment::default();
-    let vehicle = Preset::VTail.apc_vehicle();
+    let vehicle = Preset::VTail.vehicle(&crate::formats::propeller_csv::apc_9x45mr());
     let Ok(t) = trim(&vehicle, &env) else {
         return f64::NAN;
     };
@@ -82,7 +82,7 @@ pub const LONG_RUN_INITIAL_RATE_RAD_S: [f64; 3] = [0.05, -0.03, 0.02];
 /// after the start upset [`LONG_RUN_INITIAL_RATE_RAD_S`].
 pub fn long_run(preset: Preset, duration_s: f64, controlled: bool) -> LongRun {
     let env = Environment::default();
-    let vehicle = preset.apc_vehicle();
+    let vehicle = preset.vehicle(&crate::formats::propeller_csv::apc_9x45mr());
     let mut out = LongRun {
         preset: preset.key(),
         controlled,

@@ -8,19 +8,15 @@ use std::path::Path;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use crate::physics::control::{Controller, Gains, Setpoint};
+use crate::formats::per3::parse_per3;
+use crate::formats::propeller_csv::{self, APC_9X45MR_DIAMETER_M, APC_9X45MR_KEY};
+use crate::formats::FormatError;
+use crate::physics::control::{Gains, Setpoint};
 use crate::physics::dynamics::{quat_from_euler, State};
-use crate::physics::error::{finite, ModelError};
-use crate::physics::per3::parse_per3;
-use crate::physics::propeller::{
-    Propeller, PropellerKind, PropellerTable, APC_9X45MR_DIAMETER_M, APC_9X45MR_KEY,
-};
-use crate::physics::sim::{Inputs, Simulator, StepRecord};
-use crate::physics::trim::trim;
+use crate::physics::error::finite;
+use crate::physics::propeller::{Propeller, PropellerKind};
+use crate::physics::run::{BaseRpm, Disturbance, Pulse, RunSpec, Scenario, MAX_STEPS};
 use crate::physics::vehicle::{Environment, Motor, Options, Spin, Vehicle};
-
-/// The most steps one run may take (over 27 hours at 1 ms).
-pub const MAX_STEPS: u64 = 100_000_000;
 
 // ---------------------------------------------------------------- file types
 
@@ -215,141 +211,18 @@ pub struct DisturbanceFile {
     pub force_body_n: [f64; 3],
 }
 
-// ---------------------------------------------------------------- model types
-
-/// Where a run's base motor speeds come from.
-#[derive(Clone, Debug, PartialEq)]
-pub enum BaseRpm {
-    /// The computed trim (level and still).
-    Trim,
-    /// Given per motor, rpm.
-    Values(Vec<f64>),
+fn invalid(field: impl Into<String>, message: impl Into<String>) -> FormatError {
+    FormatError::key(field, message)
 }
 
-/// A pulse held on the steps k with `first_step <= k < end_step`
-/// (`start_s <= k dt < start_s + duration_s`, MODEL.md zero-order hold).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Pulse<T> {
-    pub start_s: f64,
-    pub duration_s: f64,
-    pub value: T,
-}
-
-impl<T> Pulse<T> {
-    /// Whether the pulse acts on step `k` of a run at `dt_s`. Times are
-    /// compared in steps with a 1e-9 step tolerance, so that a pulse of 0.06 s
-    /// at dt = 1 ms covers exactly 60 steps despite decimal rounding.
-    pub fn active(&self, k: u64, dt_s: f64) -> bool {
-        let first = (self.start_s / dt_s - 1e-9).ceil();
-        let end = ((self.start_s + self.duration_s) / dt_s - 1e-9).ceil();
-        let k = k as f64;
-        first <= k && k < end
-    }
-}
-
-/// A disturbance in body axes.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Disturbance {
-    pub torque_body_n_m: DVec3,
-    pub force_body_n: DVec3,
-}
-
-/// The run part of a scenario.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RunSpec {
-    pub duration_s: f64,
-    pub dt_s: f64,
-    pub base_rpm: BaseRpm,
-    pub steps: Vec<Pulse<Vec<f64>>>,
-    pub disturbances: Vec<Pulse<Disturbance>>,
-    pub setpoints: Vec<Pulse<Setpoint>>,
-}
-
-impl RunSpec {
-    /// Number of steps, `round(duration / dt)`.
-    pub fn step_count(&self) -> u64 {
-        (self.duration_s / self.dt_s).round() as u64
-    }
-
-    /// Adds the rpm steps active on step `k` to `inputs.rpm`.
-    fn add_steps(&self, k: u64, inputs: &mut Inputs) {
-        for s in &self.steps {
-            if s.active(k, self.dt_s) {
-                for (r, d) in inputs.rpm.iter_mut().zip(&s.value) {
-                    *r += d;
-                }
-            }
-        }
-    }
-
-    /// The controller setpoint of step `k`: the sum of the active setpoints.
-    pub fn setpoint_at(&self, k: u64) -> Setpoint {
-        let mut sp = Setpoint::default();
-        for p in &self.setpoints {
-            if p.active(k, self.dt_s) {
-                let v = &p.value;
-                sp.roll_rad += v.roll_rad;
-                sp.pitch_rad += v.pitch_rad;
-                sp.roll_rate_rad_s += v.roll_rate_rad_s;
-                sp.pitch_rate_rad_s += v.pitch_rate_rad_s;
-                sp.yaw_rate_rad_s += v.yaw_rate_rad_s;
-                sp.climb_m_s += v.climb_m_s;
-            }
-        }
-        sp
-    }
-
-    /// The inputs of step `k` over base speeds `base_rpm`.
-    pub fn inputs_at(&self, k: u64, base_rpm: &[f64], inputs: &mut Inputs) {
-        inputs.rpm.clear();
-        inputs.rpm.extend_from_slice(base_rpm);
-        self.add_steps(k, inputs);
-        inputs.force_dist_body_n = DVec3::ZERO;
-        inputs.torque_dist_body_n_m = DVec3::ZERO;
-        for d in &self.disturbances {
-            if d.active(k, self.dt_s) {
-                inputs.force_dist_body_n += d.value.force_body_n;
-                inputs.torque_dist_body_n_m += d.value.torque_body_n_m;
-            }
-        }
-    }
-}
-
-/// A complete, checked scenario.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Scenario {
-    pub name: String,
-    pub vehicle: Vehicle,
-    pub environment: Environment,
-    pub initial: State,
-    /// Flies under the stabilising controller with these gains when set.
-    pub controller: Option<Gains>,
-    pub run: RunSpec,
-}
-
-/// A finished (or stopped) run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RunOutcome {
-    /// The base speeds used (the trim where asked), rpm.
-    pub base_rpm: Vec<f64>,
-    /// Records written.
-    pub records: u64,
-    /// Set when the run stopped early (divergence); the records up to then stand.
-    pub stopped: Option<ModelError>,
-}
-
-fn invalid(field: impl Into<String>, message: impl Into<String>) -> ModelError {
-    ModelError::invalid(field, message)
-}
-
-fn vec3(field: &str, v: [f64; 3]) -> Result<DVec3, ModelError> {
+fn vec3(field: &str, v: [f64; 3]) -> Result<DVec3, FormatError> {
     for (k, x) in v.iter().enumerate() {
         finite(&format!("{field}[{k}]"), *x)?;
     }
     Ok(DVec3::from_array(v))
 }
 
-fn non_negative(field: &str, v: f64) -> Result<f64, ModelError> {
+fn non_negative(field: &str, v: f64) -> Result<f64, FormatError> {
     finite(field, v)?;
     if v < 0.0 {
         return Err(invalid(field, format!("must not be negative, got {v}")));
@@ -362,7 +235,7 @@ pub fn propeller_from_file(
     p: &PropellerFile,
     field: &str,
     base_dir: Option<&Path>,
-) -> Result<Propeller, ModelError> {
+) -> Result<Propeller, FormatError> {
     let given = [
         p.data.is_some(),
         p.file.is_some(),
@@ -384,7 +257,7 @@ pub fn propeller_from_file(
                 format!("unknown propeller table `{key}`; known: `{APC_9X45MR_KEY}`"),
             ));
         }
-        let mut prop = Propeller::apc_9x45mr();
+        let mut prop = crate::formats::propeller_csv::apc_9x45mr();
         prop.diameter_m = p.diameter_m.unwrap_or(APC_9X45MR_DIAMETER_M);
         return Ok(prop);
     }
@@ -413,7 +286,7 @@ pub fn propeller_from_file(
                     format!("{source}: not valid UTF-8"),
                 )
             })?;
-            PropellerTable::from_csv(text, &source)?
+            propeller_csv::read(text, &source)?
         } else {
             parse_per3(&bytes, &source)?
         };
@@ -433,7 +306,7 @@ pub fn propeller_from_file(
     for (k, v) in [("ct", ct), ("cp", cp)] {
         crate::physics::error::positive(&format!("{field}.{k}"), v)?;
     }
-    Propeller::constant(diameter_m, ct, cp)
+    Ok(Propeller::constant(diameter_m, ct, cp)?)
 }
 
 /// The file form of a propeller.
@@ -460,7 +333,7 @@ pub fn propeller_to_file(p: &Propeller) -> PropellerFile {
 
 impl ScenarioFile {
     /// Parses TOML text, naming the key path of any error.
-    pub fn from_toml(text: &str) -> Result<Self, ModelError> {
+    pub fn from_toml(text: &str) -> Result<Self, FormatError> {
         let de = toml::Deserializer::parse(text)
             .map_err(|e| invalid("toml", one_line(&e.to_string())))?;
         serde_path_to_error::deserialize(de).map_err(|e| {
@@ -481,7 +354,7 @@ impl ScenarioFile {
     }
 
     /// Checks every value and builds the scenario.
-    pub fn to_scenario(&self, base_dir: Option<&Path>) -> Result<Scenario, ModelError> {
+    pub fn to_scenario(&self, base_dir: Option<&Path>) -> Result<Scenario, FormatError> {
         let v = &self.vehicle;
         let default_prop = propeller_from_file(&self.propeller, "propeller", base_dir)?;
         if self.motors.is_empty() {
@@ -572,7 +445,7 @@ impl ScenarioFile {
         })
     }
 
-    fn run_spec(&self, n: usize) -> Result<RunSpec, ModelError> {
+    fn run_spec(&self, n: usize) -> Result<RunSpec, FormatError> {
         let r = &self.run;
         crate::physics::error::positive("run.duration_s", r.duration_s)?;
         crate::physics::error::positive("run.dt_s", r.dt_s)?;
@@ -708,32 +581,16 @@ fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-impl Scenario {
-    /// Reads and checks a scenario file; errors name the file and the key.
-    pub fn load(path: &Path) -> Result<Self, String> {
-        let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let text = std::str::from_utf8(&bytes).map_err(|e| {
-            format!(
-                "{}: not valid UTF-8 (byte {})",
-                path.display(),
-                e.valid_up_to()
-            )
-        })?;
-        let dir = path.parent().unwrap_or_else(|| Path::new("."));
-        ScenarioFile::from_toml(text)
-            .and_then(|f| f.to_scenario(Some(dir)))
-            .map_err(|e| format!("{}: {e}", path.display()))
-    }
-
+impl ScenarioFile {
     /// The file form of this scenario.
-    pub fn to_file(&self) -> ScenarioFile {
-        let first = self
+    pub fn from_scenario(sc: &Scenario) -> ScenarioFile {
+        let first = sc
             .vehicle
             .motors
             .first()
             .map(|m| propeller_to_file(&m.propeller));
         let default_prop = first.unwrap_or_default();
-        let motors = self
+        let motors = sc
             .vehicle
             .motors
             .iter()
@@ -750,8 +607,8 @@ impl Scenario {
                 }
             })
             .collect();
-        let o = &self.vehicle.options;
-        let init = &self.initial;
+        let o = &sc.vehicle.options;
+        let init = &sc.initial;
         let eul = init.euler_rad();
         let initial = (*init != State::default()).then(|| InitialFile {
             position_nav_m: init.position_nav_m.to_array(),
@@ -760,16 +617,16 @@ impl Scenario {
             rate_body_rad_s: init.rate_body_rad_s.to_array(),
         });
         ScenarioFile {
-            name: Some(self.name.clone()),
+            name: Some(sc.name.clone()),
             vehicle: VehicleFile {
-                mass_kg: self.vehicle.mass_kg,
-                inertia_kg_m2: self.vehicle.inertia_kg_m2.to_array(),
-                rotor_inertia_kg_m2: self.vehicle.rotor_inertia_kg_m2,
+                mass_kg: sc.vehicle.mass_kg,
+                inertia_kg_m2: sc.vehicle.inertia_kg_m2.to_array(),
+                rotor_inertia_kg_m2: sc.vehicle.rotor_inertia_kg_m2,
             },
             environment: EnvironmentFile {
-                air_density_kg_m3: self.environment.air_density_kg_m3,
-                gravity_m_s2: self.environment.gravity_m_s2,
-                wind_nav_m_s: self.environment.wind_nav_m_s.to_array(),
+                air_density_kg_m3: sc.environment.air_density_kg_m3,
+                gravity_m_s2: sc.environment.gravity_m_s2,
+                wind_nav_m_s: sc.environment.wind_nav_m_s.to_array(),
             },
             propeller: default_prop,
             motors,
@@ -780,15 +637,15 @@ impl Scenario {
                 rotor_drag_n_per_m_s_per_rev_s: o.rotor_drag_n_per_m_s_per_rev_s,
             },
             initial,
-            controller: self.controller.clone(),
+            controller: sc.controller.clone(),
             run: RunFile {
-                duration_s: self.run.duration_s,
-                dt_s: self.run.dt_s,
-                base_rpm: match &self.run.base_rpm {
+                duration_s: sc.run.duration_s,
+                dt_s: sc.run.dt_s,
+                base_rpm: match &sc.run.base_rpm {
                     BaseRpm::Trim => BaseRpmFile::Word("trim".into()),
                     BaseRpm::Values(v) => BaseRpmFile::Values(v.clone()),
                 },
-                steps: self
+                steps: sc
                     .run
                     .steps
                     .iter()
@@ -798,7 +655,7 @@ impl Scenario {
                         delta_rpm: s.value.clone(),
                     })
                     .collect(),
-                disturbances: self
+                disturbances: sc
                     .run
                     .disturbances
                     .iter()
@@ -809,7 +666,7 @@ impl Scenario {
                         force_body_n: d.value.force_body_n.to_array(),
                     })
                     .collect(),
-                setpoints: self
+                setpoints: sc
                     .run
                     .setpoints
                     .iter()
@@ -827,93 +684,27 @@ impl Scenario {
             },
         }
     }
+}
 
-    /// The base speeds: the given values, or the trim.
-    pub fn base_rpm(&self) -> Result<Vec<f64>, ModelError> {
-        match &self.run.base_rpm {
-            BaseRpm::Values(v) => Ok(v.clone()),
-            BaseRpm::Trim => Ok(trim(&self.vehicle, &self.environment)?.rpm),
-        }
-    }
-
-    /// Runs the scenario, handing every `every`-th record (t = 0 first, the
-    /// last step included) to `sink`. A divergence ends the run with the
-    /// records so far and is reported in [`RunOutcome::stopped`].
-    pub fn run<E>(
-        &self,
-        every: u64,
-        mut sink: impl FnMut(&StepRecord) -> Result<(), E>,
-    ) -> Result<Result<RunOutcome, E>, ModelError> {
-        let every = every.max(1);
-        let base = self.base_rpm()?;
-        let mut sim = Simulator::new(self.vehicle.clone(), self.environment, self.run.dt_s)?;
-        let mut controller = match &self.controller {
-            Some(g) => Some(Controller::new(
-                &self.vehicle,
-                &self.environment,
-                g.clone(),
-            )?),
-            None => None,
-        };
-        if let Some(c) = &mut controller {
-            c.reset(&self.initial);
-        }
-        sim.reset(self.initial, &base);
-        let n_steps = self.run.step_count();
-        let mut inputs = Inputs::default();
-        let mut record = StepRecord {
-            t_s: 0.0,
-            state: self.initial,
-            motors: Vec::new(),
-        };
-        let mut written = 0;
-        let mut stopped = None;
-        for k in 0..=n_steps {
-            match &mut controller {
-                None => self.run.inputs_at(k, &base, &mut inputs),
-                Some(c) => {
-                    let rpm = c.update(sim.state(), &self.run.setpoint_at(k), self.run.dt_s);
-                    self.run.inputs_at(k, rpm, &mut inputs);
-                }
-            }
-            let before = *sim.state();
-            if k < n_steps {
-                if let Err(e) = sim.step(&inputs) {
-                    stopped = Some(e);
-                }
-            } else {
-                sim.evaluate(&inputs);
-            }
-            if k % every == 0 || k == n_steps {
-                record.t_s = k as f64 * self.run.dt_s;
-                record.state = before;
-                record.motors.clear();
-                record.motors.extend_from_slice(sim.motor_outputs());
-                if let Err(e) = sink(&record) {
-                    return Ok(Err(e));
-                }
-                written += 1;
-            }
-            if stopped.is_some() {
-                break;
-            }
-        }
-        Ok(Ok(RunOutcome {
-            base_rpm: base,
-            records: written,
-            stopped,
-        }))
-    }
-
-    /// Runs and collects every `every`-th record.
-    pub fn run_collect(&self, every: u64) -> Result<(Vec<StepRecord>, RunOutcome), ModelError> {
-        let mut records = Vec::new();
-        let outcome = self
-            .run(every, |r| {
-                records.push(r.clone());
-                Ok::<(), std::convert::Infallible>(())
-            })?
-            .unwrap_or_else(|never| match never {});
-        Ok((records, outcome))
-    }
+/// Reads and checks a scenario file; errors name the file and the key.
+pub fn load(path: &Path) -> Result<Scenario, FormatError> {
+    let file = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| FormatError {
+        file: Some(file.clone()),
+        line: None,
+        column: None,
+        key: None,
+        message: e.to_string(),
+    })?;
+    let text = std::str::from_utf8(&bytes).map_err(|e| FormatError {
+        file: Some(file.clone()),
+        line: None,
+        column: None,
+        key: None,
+        message: format!("not valid UTF-8 (byte {})", e.valid_up_to()),
+    })?;
+    let dir = path.parent().unwrap_or_else(|| Path::new("."));
+    ScenarioFile::from_toml(text)
+        .and_then(|f| f.to_scenario(Some(dir)))
+        .map_err(|e| e.in_file(file))
 }

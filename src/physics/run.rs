@@ -1,0 +1,239 @@
+//! A scenario: a vehicle, its environment, an initial state and a run with
+//! inputs (rpm pulses, disturbances, controller setpoints), and the run loop
+//! that flies it. The file form (TOML) is in `crate::formats::scenario`.
+
+use glam::DVec3;
+
+use crate::physics::control::{Controller, Gains, Setpoint};
+use crate::physics::dynamics::State;
+use crate::physics::error::ModelError;
+use crate::physics::sim::{Inputs, Simulator, StepRecord};
+use crate::physics::trim::trim;
+use crate::physics::vehicle::{Environment, Vehicle};
+
+/// The most steps one run may take (over 27 hours at 1 ms).
+pub const MAX_STEPS: u64 = 100_000_000;
+
+/// Where a run's base motor speeds come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BaseRpm {
+    /// The computed trim (level and still).
+    Trim,
+    /// Given per motor, rpm.
+    Values(Vec<f64>),
+}
+
+/// A pulse held on the steps k with `first_step <= k < end_step`
+/// (`start_s <= k dt < start_s + duration_s`, MODEL.md zero-order hold).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pulse<T> {
+    pub start_s: f64,
+    pub duration_s: f64,
+    pub value: T,
+}
+
+impl<T> Pulse<T> {
+    /// Whether the pulse acts on step `k` of a run at `dt_s`. Times are
+    /// compared in steps with a 1e-9 step tolerance, so that a pulse of 0.06 s
+    /// at dt = 1 ms covers exactly 60 steps despite decimal rounding.
+    pub fn active(&self, k: u64, dt_s: f64) -> bool {
+        let first = (self.start_s / dt_s - 1e-9).ceil();
+        let end = ((self.start_s + self.duration_s) / dt_s - 1e-9).ceil();
+        let k = k as f64;
+        first <= k && k < end
+    }
+}
+
+/// A disturbance in body axes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Disturbance {
+    pub torque_body_n_m: DVec3,
+    pub force_body_n: DVec3,
+}
+
+/// The run part of a scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    pub duration_s: f64,
+    pub dt_s: f64,
+    pub base_rpm: BaseRpm,
+    pub steps: Vec<Pulse<Vec<f64>>>,
+    pub disturbances: Vec<Pulse<Disturbance>>,
+    pub setpoints: Vec<Pulse<Setpoint>>,
+}
+
+impl RunSpec {
+    /// A run of `duration_s` at 1 ms from trim with no inputs.
+    pub fn hover(duration_s: f64) -> Self {
+        Self {
+            duration_s,
+            dt_s: 0.001,
+            base_rpm: BaseRpm::Trim,
+            steps: vec![],
+            disturbances: vec![],
+            setpoints: vec![],
+        }
+    }
+
+    /// Number of steps, `round(duration / dt)`.
+    pub fn step_count(&self) -> u64 {
+        (self.duration_s / self.dt_s).round() as u64
+    }
+
+    /// Adds the rpm steps active on step `k` to `inputs.rpm`.
+    fn add_steps(&self, k: u64, inputs: &mut Inputs) {
+        for s in &self.steps {
+            if s.active(k, self.dt_s) {
+                for (r, d) in inputs.rpm.iter_mut().zip(&s.value) {
+                    *r += d;
+                }
+            }
+        }
+    }
+
+    /// The controller setpoint of step `k`: the sum of the active setpoints.
+    pub fn setpoint_at(&self, k: u64) -> Setpoint {
+        let mut sp = Setpoint::default();
+        for p in &self.setpoints {
+            if p.active(k, self.dt_s) {
+                let v = &p.value;
+                sp.roll_rad += v.roll_rad;
+                sp.pitch_rad += v.pitch_rad;
+                sp.roll_rate_rad_s += v.roll_rate_rad_s;
+                sp.pitch_rate_rad_s += v.pitch_rate_rad_s;
+                sp.yaw_rate_rad_s += v.yaw_rate_rad_s;
+                sp.climb_m_s += v.climb_m_s;
+            }
+        }
+        sp
+    }
+
+    /// The inputs of step `k` over base speeds `base_rpm`.
+    pub fn inputs_at(&self, k: u64, base_rpm: &[f64], inputs: &mut Inputs) {
+        inputs.rpm.clear();
+        inputs.rpm.extend_from_slice(base_rpm);
+        self.add_steps(k, inputs);
+        inputs.force_dist_body_n = DVec3::ZERO;
+        inputs.torque_dist_body_n_m = DVec3::ZERO;
+        for d in &self.disturbances {
+            if d.active(k, self.dt_s) {
+                inputs.force_dist_body_n += d.value.force_body_n;
+                inputs.torque_dist_body_n_m += d.value.torque_body_n_m;
+            }
+        }
+    }
+}
+
+/// A complete, checked scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    pub name: String,
+    pub vehicle: Vehicle,
+    pub environment: Environment,
+    pub initial: State,
+    /// Flies under the stabilising controller with these gains when set.
+    pub controller: Option<Gains>,
+    pub run: RunSpec,
+}
+
+/// A finished (or stopped) run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutcome {
+    /// The base speeds used (the trim where asked), rpm.
+    pub base_rpm: Vec<f64>,
+    /// Records written.
+    pub records: u64,
+    /// Set when the run stopped early (divergence); the records up to then stand.
+    pub stopped: Option<ModelError>,
+}
+
+impl Scenario {
+    /// The base speeds: the given values, or the trim.
+    pub fn base_rpm(&self) -> Result<Vec<f64>, ModelError> {
+        match &self.run.base_rpm {
+            BaseRpm::Values(v) => Ok(v.clone()),
+            BaseRpm::Trim => Ok(trim(&self.vehicle, &self.environment)?.rpm),
+        }
+    }
+
+    /// Runs the scenario, handing every `every`-th record (t = 0 first, the
+    /// last step included) to `sink`. A divergence ends the run with the
+    /// records so far and is reported in [`RunOutcome::stopped`].
+    ///
+    /// One `Result`: an input the model refuses (no trim, a controller it
+    /// cannot build) or the sink's own error ends it with `Err`; a divergence
+    /// is part of the outcome.
+    pub fn run<E: From<ModelError>>(
+        &self,
+        every: u64,
+        mut sink: impl FnMut(&StepRecord) -> Result<(), E>,
+    ) -> Result<RunOutcome, E> {
+        let every = every.max(1);
+        let base = self.base_rpm()?;
+        let mut sim = Simulator::new(self.vehicle.clone(), self.environment, self.run.dt_s)?;
+        let mut controller = match &self.controller {
+            Some(g) => Some(Controller::new(
+                &self.vehicle,
+                &self.environment,
+                g.clone(),
+            )?),
+            None => None,
+        };
+        if let Some(c) = &mut controller {
+            c.reset(&self.initial);
+        }
+        sim.reset(self.initial, &base);
+        let n_steps = self.run.step_count();
+        let mut inputs = Inputs::default();
+        let mut record = StepRecord {
+            t_s: 0.0,
+            state: self.initial,
+            motors: Vec::new(),
+        };
+        let mut written = 0;
+        let mut stopped = None;
+        for k in 0..=n_steps {
+            match &mut controller {
+                None => self.run.inputs_at(k, &base, &mut inputs),
+                Some(c) => {
+                    let rpm = c.update(sim.state(), &self.run.setpoint_at(k), self.run.dt_s);
+                    self.run.inputs_at(k, rpm, &mut inputs);
+                }
+            }
+            let before = *sim.state();
+            if k < n_steps {
+                if let Err(e) = sim.step(&inputs) {
+                    stopped = Some(e);
+                }
+            } else {
+                sim.evaluate(&inputs);
+            }
+            if k % every == 0 || k == n_steps {
+                record.t_s = k as f64 * self.run.dt_s;
+                record.state = before;
+                record.motors.clear();
+                record.motors.extend_from_slice(sim.motor_outputs());
+                sink(&record)?;
+                written += 1;
+            }
+            if stopped.is_some() {
+                break;
+            }
+        }
+        Ok(RunOutcome {
+            base_rpm: base,
+            records: written,
+            stopped,
+        })
+    }
+
+    /// Runs and collects every `every`-th record.
+    pub fn run_collect(&self, every: u64) -> Result<(Vec<StepRecord>, RunOutcome), ModelError> {
+        let mut records = Vec::new();
+        let outcome = self.run(every, |r| {
+            records.push(r.clone());
+            Ok::<(), ModelError>(())
+        })?;
+        Ok((records, outcome))
+    }
+}
