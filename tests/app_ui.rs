@@ -30,7 +30,10 @@ fn harness() -> Harness<'static, TiltlabApp> {
 fn moving_a_tilt_slider_changes_the_physics() {
     let mut h = harness();
     h.step();
-    assert_eq!(h.state().live.config.preset, "vtail");
+    assert_eq!(
+        h.state().live.config.preset.map_or("custom", |p| p.key()),
+        "vtail"
+    );
     let before = h.state().live.vehicle().motors[0].thrust_dir_body();
     h.get_by_role_and_label(egui::accesskit::Role::Slider, "M1 βx°")
         .set_value_accesskit(20.0);
@@ -38,7 +41,10 @@ fn moving_a_tilt_slider_changes_the_physics() {
     h.step();
     let app = h.state();
     assert_eq!(app.live.config.motors[0].tilt_deg[0], 20.0);
-    assert_eq!(app.live.config.preset, "custom");
+    assert_eq!(
+        app.live.config.preset.map_or("custom", |p| p.key()),
+        "custom"
+    );
     let after = app.live.vehicle().motors[0].thrust_dir_body();
     assert!(
         (after.y - 20f64.to_radians().sin()).abs() < 1e-12,
@@ -65,7 +71,10 @@ fn preset_buttons_switch_the_configuration() {
     h.step();
     let m = &h.state().live.config.motors;
     assert_eq!(m[0].tilt_deg, [-14.0, -14.0]);
-    assert_eq!(h.state().live.config.preset, "dihedral");
+    assert_eq!(
+        h.state().live.config.preset.map_or("custom", |p| p.key()),
+        "dihedral"
+    );
 }
 
 #[test]
@@ -175,8 +184,10 @@ fn pasted_px4_parameters_replace_the_configuration_or_are_refused() {
     let rpm = tiltlab::physics::trim::trim(&v, &Default::default())
         .unwrap()
         .rpm;
-    let text =
-        tiltlab::formats::px4::export_params(&tiltlab::formats::px4::rotors(&v, &rpm), "test");
+    let text = tiltlab::formats::px4::export_params(
+        &tiltlab::formats::px4::rotors(&v, &rpm).unwrap(),
+        "test",
+    );
     h.state_mut().px4_paste_for_test(&text);
     h.get_by_label("Import pasted PX4 parameters")
         .click_accesskit();
@@ -187,14 +198,17 @@ fn pasted_px4_parameters_replace_the_configuration_or_are_refused() {
         "{:?}",
         h.state().live.notice
     );
-    assert_eq!(c.preset, "dihedral", "{c:?}");
+    assert_eq!(c.preset.map_or("custom", |p| p.key()), "dihedral", "{c:?}");
     assert!((c.motors[0].tilt_deg[0] + 14.0).abs() < 1e-9);
     // Garbage is refused with a message and the configuration stays.
     h.state_mut().px4_paste_for_test("CA_ROTOR_COUNT = banana");
     h.get_by_label("Import pasted PX4 parameters")
         .click_accesskit();
     h.step();
-    assert_eq!(h.state().live.config.preset, "dihedral");
+    assert_eq!(
+        h.state().live.config.preset.map_or("custom", |p| p.key()),
+        "dihedral"
+    );
     assert!(h
         .state()
         .live
@@ -224,7 +238,11 @@ impl egui::DroppedFile for Dropped {
 fn roll_divergence(h: &Harness<'static, TiltlabApp>) -> f64 {
     let result = h.state().validation.result.as_ref().expect("a replay ran");
     let r = result.as_ref().expect("the replay succeeded");
-    r.summary.max_divergence_roll_rad.expect("the log has roll")
+    r.summary
+        .max_divergence
+        .roll
+        .map(|d| d.rad)
+        .expect("the log has roll")
 }
 
 fn drop_file(h: &mut Harness<'static, TiltlabApp>, name: &str, bytes: &[u8]) {

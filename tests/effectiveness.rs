@@ -44,18 +44,18 @@ fn normal_quad_authority_is_symmetric_and_full_rank() {
     assert_eq!(a.rank, 4);
     assert!(a.uncontrollable.is_empty());
     assert!(
-        (a.roll_n_m - a.pitch_n_m).abs() < 1e-9 * a.roll_n_m,
+        (a.moment_n_m.roll - a.moment_n_m.pitch).abs() < 1e-9 * a.moment_n_m.roll,
         "{a:?}"
     );
     // Roll: +dF on the left pair, -dF on the right, dF limited by the trim
     // thrust (down to zero): 4 * 0.2 m * F_trim = 0.8 * m g / 4.
     let f_trim = 1.2 * 9.81 / 4.0;
-    assert!((a.roll_n_m - 0.8 * f_trim).abs() < 1e-6, "{a:?}");
+    assert!((a.moment_n_m.roll - 0.8 * f_trim).abs() < 1e-6, "{a:?}");
     // Yaw: k * 4 * F_trim.
     let c = v.motors[0].propeller.static_coefficients(t.rpm[0]);
     let k = c.cp * 0.2286 / (std::f64::consts::TAU * c.ct);
     assert!(
-        (a.yaw_n_m - 4.0 * k * f_trim).abs() < 1e-6 * a.yaw_n_m,
+        (a.moment_n_m.yaw - 4.0 * k * f_trim).abs() < 1e-6 * a.moment_n_m.yaw,
         "{a:?}"
     );
 }

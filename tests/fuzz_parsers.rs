@@ -53,9 +53,9 @@ fn log_and_bench(log: &str, bench: &str) {
             Ok((rows, summary)) => {
                 assert!(!rows.is_empty());
                 for d in [
-                    summary.max_divergence_roll_rad,
-                    summary.max_divergence_pitch_rad,
-                    summary.max_divergence_yaw_rad,
+                    summary.max_divergence.roll.map(|d| d.rad),
+                    summary.max_divergence.pitch.map(|d| d.rad),
+                    summary.max_divergence.yaw.map(|d| d.rad),
                 ]
                 .into_iter()
                 .flatten()

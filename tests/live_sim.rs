@@ -69,7 +69,7 @@ fn set_config_changes_tilts_and_refuses_bad_input_without_losing_the_config() {
     let mut live = LiveSim::new(Preset::VTail);
     live.apply_patch_json(r#"{"tilt_deg": [[0,0],[20,0],[0,0],[-20,0]]}"#)
         .unwrap();
-    let s = live.state_json("test");
+    let s = serde_json::to_value(live.live_state("test")).unwrap();
     let d = s["thrust_dir_body"][1].as_array().unwrap();
     assert!((d[1].as_f64().unwrap() - 20f64.to_radians().sin()).abs() < 1e-12);
     assert_eq!(s["preset"], "custom");
@@ -98,7 +98,7 @@ fn set_config_changes_tilts_and_refuses_bad_input_without_losing_the_config() {
 fn get_state_reports_the_documented_fields() {
     let mut live = LiveSim::new(Preset::Dihedral);
     live.advance(0.05);
-    let s = live.state_json("vulkan");
+    let s = serde_json::to_value(live.live_state("vulkan")).unwrap();
     for key in [
         "t", "roll", "pitch", "yaw", "p", "q", "r", "rpm", "tilt_deg", "thrust_n", "preset",
         "backend",
@@ -219,7 +219,7 @@ fn stabilised_flight_follows_the_sticks_and_levels_when_they_are_released() {
         e.x.abs() < 0.5f64.to_radians() && e.y.abs() < 0.5f64.to_radians(),
         "{e:?}"
     );
-    let s = live.state_json("test");
+    let s = serde_json::to_value(live.live_state("test")).unwrap();
     assert_eq!(s["stabilised"], true);
     // Bad sticks are refused by name; the flight goes on.
     let err = live
@@ -229,7 +229,7 @@ fn stabilised_flight_follows_the_sticks_and_levels_when_they_are_released() {
     // A geometry the controller cannot fly (all spins the same) turns it off with a notice.
     let mut config = live.config.clone();
     for m in &mut config.motors {
-        m.spin = "cw".into();
+        m.spin = tiltlab::physics::Spin::Cw;
     }
     live.set_config(config).unwrap();
     assert!(!live.stabilised());
@@ -248,7 +248,7 @@ fn compare_through_the_embedding_api() {
     let mut live = LiveSim::new(Preset::VTail);
     live.apply_patch_json(r#"{"compare": ["normal", "dihedral"]}"#)
         .unwrap();
-    let s = live.state_json("test");
+    let s = serde_json::to_value(live.live_state("test")).unwrap();
     let labels: Vec<&str> = s["ghosts"]
         .as_array()
         .unwrap()

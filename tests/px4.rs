@@ -13,7 +13,7 @@ use tiltlab::physics::presets::Preset;
 use tiltlab::physics::{Spin, Vehicle};
 
 fn round_trip(v: &Vehicle) -> Vec<(glam::DVec3, f64, f64, Spin)> {
-    let text = export_params(&rotors(v, &[5000.0; 64][..v.motors.len()]), "test");
+    let text = export_params(&rotors(v, &[5000.0; 64][..v.motors.len()]).unwrap(), "test");
     let back = rotors_from_params(&parse_params(&text).unwrap()).unwrap();
     back.iter()
         .map(|r| {
@@ -49,7 +49,7 @@ fn presets_round_trip() {
 fn px4_sign_conventions() {
     // An untilted counter-clockwise rotor: axis (0, 0, -1), KM > 0 (PX4: positive for CCW).
     let v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
-    let r = rotors(&v, &[5000.0; 4]);
+    let r = rotors(&v, &[5000.0; 4]).unwrap();
     assert_eq!(r[2].axis.to_array(), [0.0, 0.0, -1.0]);
     assert!(r[2].km > 0.0 && r[0].km < 0.0);
     // KM is the torque-to-thrust ratio CP D / (2 pi CT): about 0.014 m for this propeller.
@@ -58,8 +58,12 @@ fn px4_sign_conventions() {
     let r = rotors(
         &Preset::VTail.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr()),
         &[5000.0; 4],
-    );
+    )
+    .unwrap();
     assert!(r[1].axis.y > 0.49 && r[3].axis.y < -0.49);
+    // One speed per motor, or no KM: refused by name rather than guessed.
+    let e = rotors(&v, &[5000.0; 3]).unwrap_err().to_string();
+    assert!(e.starts_with("rpm: KM needs one speed per motor"), "{e}");
 }
 
 proptest! {

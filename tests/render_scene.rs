@@ -12,9 +12,9 @@
 mod gpu;
 
 use glam::Vec3;
-use tiltlab::app::camera::OrbitCamera;
 use tiltlab::app::live::LiveSim;
-use tiltlab::app::scene::SceneOptions;
+use tiltlab::app::view::camera::OrbitCamera;
+use tiltlab::app::view::scene::SceneOptions;
 use tiltlab::physics::presets::Preset;
 
 const W: u32 = 640;

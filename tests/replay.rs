@@ -80,9 +80,9 @@ fn exact_log_replays_with_zero_divergence() {
     )
     .unwrap();
     for v in [
-        s.max_divergence_roll_rad,
-        s.max_divergence_pitch_rad,
-        s.max_divergence_yaw_rad,
+        s.max_divergence.roll.map(|d| d.rad),
+        s.max_divergence.pitch.map(|d| d.rad),
+        s.max_divergence.yaw.map(|d| d.rad),
     ] {
         assert!(v.unwrap() < 1e-9, "{s:?}");
     }
@@ -105,7 +105,10 @@ fn the_papers_corrections_recover_a_mismatched_vehicle() {
     let cal = Calibration::from_csv(&read("bench.csv"), "bench").unwrap();
     let sc = shipped_scenario();
     let (_, plain) = replay::replay(&log, &sc, Some(&cal), &Corrections::default()).unwrap();
-    assert!(plain.max_divergence_roll_rad.unwrap() > 0.1, "{plain:?}");
+    assert!(
+        plain.max_divergence.roll.map(|d| d.rad).unwrap() > 0.1,
+        "{plain:?}"
+    );
     let corrections = Corrections {
         rpm_scale: 1.0,
         motor_rpm_scale: vec![1.0, replay::EXAMPLE_MOTOR2_FACTOR, 1.0, 1.0],
@@ -113,9 +116,9 @@ fn the_papers_corrections_recover_a_mismatched_vehicle() {
     };
     let (_, fixed) = replay::replay(&log, &sc, Some(&cal), &corrections).unwrap();
     for v in [
-        fixed.max_divergence_roll_rad,
-        fixed.max_divergence_pitch_rad,
-        fixed.max_divergence_yaw_rad,
+        fixed.max_divergence.roll.map(|d| d.rad),
+        fixed.max_divergence.pitch.map(|d| d.rad),
+        fixed.max_divergence.yaw.map(|d| d.rad),
     ] {
         assert!(v.unwrap() < 1e-9, "{fixed:?}");
     }
@@ -174,9 +177,9 @@ fn a_log_written_from_a_scenario_run_replays_to_zero() {
     let log = FlightLog::from_csv(&log.to_csv("from the yaw experiment"), "yaw.csv").unwrap();
     let (_, s) = replay::replay(&log, &sc, None, &Corrections::default()).unwrap();
     for v in [
-        s.max_divergence_roll_rad,
-        s.max_divergence_pitch_rad,
-        s.max_divergence_yaw_rad,
+        s.max_divergence.roll.map(|d| d.rad),
+        s.max_divergence.pitch.map(|d| d.rad),
+        s.max_divergence.yaw.map(|d| d.rad),
     ] {
         assert!(v.unwrap() < 1e-12, "{s:?}");
     }
@@ -191,7 +194,10 @@ fn a_log_written_from_a_scenario_run_replays_to_zero() {
         },
     )
     .unwrap();
-    assert!(off.max_divergence_yaw_rad.unwrap() > 1e-3, "{off:?}");
+    assert!(
+        off.max_divergence.yaw.map(|d| d.rad).unwrap() > 1e-3,
+        "{off:?}"
+    );
 }
 
 #[test]

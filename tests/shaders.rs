@@ -3,7 +3,7 @@
 
 #[test]
 fn wgsl_shaders_validate() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/app/shaders");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/app/view/shaders");
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
@@ -22,7 +22,7 @@ fn wgsl_shaders_validate() {
     }
     assert!(n >= 1, "no shaders found in {}", dir.display());
     assert_eq!(
-        tiltlab::app::render::SCENE_WGSL,
+        tiltlab::app::view::render::SCENE_WGSL,
         std::fs::read_to_string(dir.join("scene.wgsl")).unwrap()
     );
 }

@@ -54,7 +54,7 @@ fn a_scenario_file_opens_in_the_app() {
             .to_scenario(None)
             .unwrap();
     let config = LiveConfig::from_scenario(&sc).unwrap();
-    assert_eq!(config.preset, "dihedral");
+    assert_eq!(config.preset.map_or("custom", |p| p.key()), "dihedral");
     let hexa = tiltlab::formats::scenario::ScenarioFile::from_toml(include_str!(
         "../scenarios/issue_example.toml"
     ))
@@ -109,4 +109,48 @@ proptest! {
             }
         }
     }
+}
+
+/// Links written by the build before the configuration's names became enums
+/// (`tests/data/share_links_v1.txt`, captured from commit b0866f7): each
+/// still opens, to the same configuration, and is written back byte for byte.
+#[test]
+fn share_links_from_the_previous_build_still_open() {
+    use tiltlab::physics::presets::Preset;
+    let links: Vec<&str> = include_str!("data/share_links_v1.txt").lines().collect();
+    assert_eq!(links.len(), 4);
+    for (link, preset) in links.iter().zip(Preset::ALL) {
+        let c = LiveConfig::from_fragment(link).unwrap().unwrap();
+        assert_eq!(c.preset, Some(preset));
+        assert_eq!(c.base_rpm, 5200.0);
+        assert_eq!(c.motors, LiveConfig::preset(preset).motors);
+        assert_eq!(c.to_fragment(), *link);
+    }
+    let c = LiveConfig::from_fragment(links[3]).unwrap().unwrap();
+    assert_eq!(c.preset, None);
+    assert_eq!(c.motors[1].tilt_deg, [12.5, -3.0]);
+    assert_eq!(c.motors[2].spin, tiltlab::physics::Spin::Cw);
+    assert_eq!(c.mass_kg, 1.37);
+    assert_eq!(c.options.model.motor_time_constant_s, 0.02);
+    assert_eq!(c.options.model.rotor_drag_n_per_m_s_per_rev_s, 0.001);
+    assert_eq!(c.options.wind_nav_m_s, [1.0, -2.0, 0.5]);
+    assert_eq!(c.rpm_commands(), vec![5100.0, 5400.5, 5000.0, 5600.25]);
+    assert_eq!(c.to_fragment(), links[3]);
+}
+
+/// The options object is one flat JSON object whose unknown keys are refused by name.
+#[test]
+fn unknown_option_keys_are_refused_by_name() {
+    let mut c = LiveConfig::preset(tiltlab::physics::presets::Preset::VTail);
+    c.options.model.drag_linear_n_per_m_s = 0.5;
+    let json = serde_json::to_string(&c).unwrap();
+    assert!(
+        json.contains("\"options\":{\"motor_time_constant_s\":0.0,\"drag_linear_n_per_m_s\":0.5")
+    );
+    let bad = json.replace("\"drag_linear_n_per_m_s\"", "\"drag_lineer\"");
+    let e = LiveConfig::from_fragment(&format!("config={}", bad.replace('"', "%22"))).unwrap_err();
+    assert!(e.contains("options") && e.contains("drag_lineer"), "{e}");
+    let bad = json.replace("\"wind_nav_m_s\":[0.0,0.0,0.0]", "\"wind_nav_m_s\":3");
+    let e = LiveConfig::from_fragment(&format!("config={}", bad.replace('"', "%22"))).unwrap_err();
+    assert!(e.contains("wind_nav_m_s"), "{e}");
 }

@@ -16,8 +16,8 @@ use crate::physics::ModelError;
 pub struct MotorConfig {
     /// `[beta_x, beta_y]`, deg (MODEL.md signs).
     pub tilt_deg: [f64; 2],
-    /// `"cw"` or `"ccw"` seen from above.
-    pub spin: String,
+    /// Seen from above; `"cw"` or `"ccw"` in JSON.
+    pub spin: Spin,
     /// Command offset from the base speed, rpm.
     pub delta_rpm: f64,
 }
@@ -26,8 +26,9 @@ pub struct MotorConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LiveConfig {
-    /// `normal`, `dihedral`, `vtail` or `custom`.
-    pub preset: String,
+    /// The preset whose tilts and spins these are, or None (`"custom"` in JSON).
+    #[serde(with = "preset_or_custom")]
+    pub preset: Option<Preset>,
     pub mass_kg: f64,
     pub inertia_kg_m2: [f64; 3],
     /// Arm length in x and in y, m (motor i sits at the paper's layout times this).
@@ -40,15 +41,14 @@ pub struct LiveConfig {
     pub options: OptionsConfig,
 }
 
-/// The options beyond the paper as the app edits them (physics::vehicle::Options
-/// plus the steady wind); each is documented with its equation in the README.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+/// The options beyond the paper as the app edits them: the core's
+/// [`Options`] and the steady wind (in the scenario file, the wind is under
+/// `[environment]`); each is documented with its equation in the README.
+/// In JSON one flat object: `{"motor_time_constant_s": 0.02, "wind_nav_m_s": [1, 0, 0]}`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct OptionsConfig {
-    pub motor_time_constant_s: f64,
-    pub drag_linear_n_per_m_s: f64,
-    pub drag_quadratic_n_per_m2_s2: f64,
-    pub rotor_drag_n_per_m_s_per_rev_s: f64,
+    #[serde(flatten)]
+    pub model: Options,
     /// Steady wind in navigation axes (NED), m/s.
     pub wind_nav_m_s: [f64; 3],
 }
@@ -59,12 +59,82 @@ impl OptionsConfig {
     }
 }
 
+impl<'de> Deserialize<'de> for OptionsConfig {
+    /// The wind, then every other key read as [`Options`] (which refuses
+    /// unknown keys, naming them).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Value {
+            Number(f64),
+            Vector([f64; 3]),
+        }
+        let map = std::collections::BTreeMap::<String, Value>::deserialize(d)?;
+        let mut wind_nav_m_s = [0.0; 3];
+        let mut rest = Vec::new();
+        for (key, value) in map {
+            match (key.as_str(), value) {
+                ("wind_nav_m_s", Value::Vector(w)) => wind_nav_m_s = w,
+                ("wind_nav_m_s", Value::Number(_)) => {
+                    return Err(D::Error::custom(
+                        "wind_nav_m_s: expected [north, east, down] in m/s",
+                    ))
+                }
+                (_, Value::Number(x)) => rest.push((key, x)),
+                (_, Value::Vector(_)) => {
+                    return Err(D::Error::custom(format!("{key}: expected a number")))
+                }
+            }
+        }
+        let model = Options::deserialize(serde::de::value::MapDeserializer::<
+            _,
+            serde::de::value::Error,
+        >::new(rest.into_iter()))
+        .map_err(D::Error::custom)?;
+        Ok(Self {
+            model,
+            wind_nav_m_s,
+        })
+    }
+}
+
+/// `preset` in JSON: a preset's key, or `"custom"` for none.
+mod preset_or_custom {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    use crate::physics::presets::Preset;
+
+    const CUSTOM: &str = "custom";
+
+    pub fn serialize<S: Serializer>(p: &Option<Preset>, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(p.map_or(CUSTOM, Preset::key))
+    }
+
+    /// For an optional field: present is `Some`.
+    pub fn deserialize_some<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Option<Option<Preset>>, D::Error> {
+        deserialize(d).map(Some)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Preset>, D::Error> {
+        let key = std::borrow::Cow::<'de, str>::deserialize(d)?;
+        if key == CUSTOM {
+            return Ok(None);
+        }
+        key.parse()
+            .map(Some)
+            .map_err(|e| serde::de::Error::custom(format!("{e} or \"{CUSTOM}\"")))
+    }
+}
+
 impl LiveConfig {
     /// A preset on the Table 1 vehicle, commands at zero (press Trim to hover).
     pub fn preset(p: Preset) -> Self {
         let tilts = p.tilts_deg();
         Self {
-            preset: p.key().into(),
+            preset: Some(p),
             mass_kg: MASS_KG,
             inertia_kg_m2: INERTIA_KG_M2,
             arm_m: ARM_M,
@@ -74,7 +144,7 @@ impl LiveConfig {
                 .zip(tilts)
                 .map(|(&(_, spin), tilt_deg)| MotorConfig {
                     tilt_deg,
-                    spin: spin.as_str().into(),
+                    spin,
                     delta_rpm: 0.0,
                 })
                 .collect(),
@@ -89,23 +159,23 @@ impl LiveConfig {
             m.tilt_deg = f.tilt_deg;
             m.spin = f.spin;
         }
-        self.preset = p.key().into();
+        self.preset = Some(p);
     }
 
     /// After an edit: `custom` unless the tilts (within 1e-9 deg, so an
     /// imported geometry's rounding still counts) and spins equal a preset's.
     pub fn classify(&mut self) {
-        self.preset = Preset::ALL
-            .into_iter()
-            .find(|&p| {
-                let f = Self::preset(p);
-                f.motors.iter().zip(&self.motors).all(|(a, b)| {
-                    (0..2).all(|k| (a.tilt_deg[k] - b.tilt_deg[k]).abs() <= 1e-9)
-                        && a.spin == b.spin
-                })
+        self.preset = Preset::ALL.into_iter().find(|&p| {
+            let f = Self::preset(p);
+            f.motors.iter().zip(&self.motors).all(|(a, b)| {
+                (0..2).all(|k| (a.tilt_deg[k] - b.tilt_deg[k]).abs() <= 1e-9) && a.spin == b.spin
             })
-            .map_or("custom", |p| p.key())
-            .into();
+        });
+    }
+
+    /// The preset's key, or `custom`.
+    pub fn preset_key(&self) -> &'static str {
+        self.preset.map_or("custom", Preset::key)
     }
 
     /// Per-motor speed commands, rpm.
@@ -165,21 +235,11 @@ impl LiveConfig {
                 }
             }
             crate::physics::error::finite(&format!("motors[{i}].delta_rpm"), m.delta_rpm)?;
-            let spin = match m.spin.as_str() {
-                "cw" => Spin::Cw,
-                "ccw" => Spin::Ccw,
-                other => {
-                    return Err(ModelError::invalid(
-                        format!("motors[{i}].spin"),
-                        format!("must be \"cw\" or \"ccw\", got \"{other}\""),
-                    ))
-                }
-            };
             motors.push(Motor {
                 position_body_m: glam::DVec3::new(p[0] * self.arm_m, p[1] * self.arm_m, 0.0),
                 tilt_x_rad: m.tilt_deg[0].to_radians(),
                 tilt_y_rad: m.tilt_deg[1].to_radians(),
-                spin,
+                spin: m.spin,
                 propeller: prop.clone(),
             });
         }
@@ -188,12 +248,7 @@ impl LiveConfig {
             inertia_kg_m2: glam::DVec3::from_array(self.inertia_kg_m2),
             rotor_inertia_kg_m2: ROTOR_INERTIA_KG_M2,
             motors,
-            options: Options {
-                motor_time_constant_s: self.options.motor_time_constant_s,
-                drag_linear_n_per_m_s: self.options.drag_linear_n_per_m_s,
-                drag_quadratic_n_per_m2_s2: self.options.drag_quadratic_n_per_m2_s2,
-                rotor_drag_n_per_m_s_per_rev_s: self.options.rotor_drag_n_per_m_s_per_rev_s,
-            },
+            options: self.options.model,
         };
         v.validate()?;
         Ok(v)
@@ -220,16 +275,18 @@ impl LiveConfig {
 
 /// A partial update, as `window.tiltlab.setConfig(json)` takes it. Every
 /// field is optional; unknown fields are refused.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConfigPatch {
-    pub preset: Option<String>,
+    /// A preset's key (its tilts and spins), or `"custom"` (no change).
+    #[serde(default, deserialize_with = "preset_or_custom::deserialize_some")]
+    pub preset: Option<Option<Preset>>,
     /// Per-motor `[beta_x, beta_y]`, deg.
     pub tilt_deg: Option<Vec<[f64; 2]>>,
     /// Per-motor speed commands, rpm.
     pub rpm: Option<Vec<f64>>,
     pub base_rpm: Option<f64>,
-    pub spin: Option<Vec<String>>,
+    pub spin: Option<Vec<Spin>>,
     pub mass_kg: Option<f64>,
     pub inertia_kg_m2: Option<[f64; 3]>,
     pub arm_m: Option<f64>,
@@ -242,7 +299,7 @@ pub struct ConfigPatch {
     /// Stick positions `[roll, pitch, yaw, throttle]`, each in -1..=1.
     pub sticks: Option<[f64; 4]>,
     /// Presets to fly beside this configuration (compare mode; replaces the ghosts, at most 2).
-    pub compare: Option<Vec<String>>,
+    pub compare: Option<Vec<Preset>>,
     /// Options beyond the paper (replaces them all).
     pub options: Option<OptionsConfig>,
     /// `true`: back to rest at the origin (after the rest of the patch).
@@ -274,13 +331,8 @@ impl ConfigPatch {
                 Err(format!("{field}: needs {n} values, got {len}"))
             }
         };
-        if let Some(p) = &self.preset {
-            if p != "custom" {
-                let preset = Preset::from_key(p).ok_or_else(|| {
-                    format!("preset: unknown preset \"{p}\" (normal, dihedral, vtail)")
-                })?;
-                config.apply_preset(preset);
-            }
+        if let Some(Some(preset)) = self.preset {
+            config.apply_preset(preset);
         }
         if let Some(t) = &self.tilt_deg {
             check_len("tilt_deg", t.len())?;
@@ -291,7 +343,7 @@ impl ConfigPatch {
         if let Some(s) = &self.spin {
             check_len("spin", s.len())?;
             for (m, s) in config.motors.iter_mut().zip(s) {
-                m.spin = s.clone();
+                m.spin = *s;
             }
         }
         if let Some(b) = self.base_rpm {
@@ -331,83 +383,7 @@ impl ConfigPatch {
     }
 }
 
-/// Longest share fragment accepted, bytes.
-pub const MAX_FRAGMENT_BYTES: usize = 16 * 1024;
-
-fn percent_encode(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() * 3 / 2);
-    for b in s.bytes() {
-        if b.is_ascii_alphanumeric() || b"-_.~".contains(&b) {
-            out.push(b as char);
-        } else {
-            out.push_str(&format!("%{b:02X}"));
-        }
-    }
-    out
-}
-
-fn percent_decode(s: &str) -> Result<String, String> {
-    let bytes = s.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' {
-            let hex = bytes
-                .get(i + 1..i + 3)
-                .ok_or_else(|| format!("share link: cut-off escape at byte {i}"))?;
-            let hex = std::str::from_utf8(hex)
-                .map_err(|_| format!("share link: bad escape at byte {i}"))?;
-            out.push(
-                u8::from_str_radix(hex, 16)
-                    .map_err(|_| format!("share link: bad escape `%{hex}` at byte {i}"))?,
-            );
-            i += 3;
-        } else {
-            out.push(bytes[i]);
-            i += 1;
-        }
-    }
-    String::from_utf8(out).map_err(|_| "share link: not UTF-8 text".to_owned())
-}
-
 impl LiveConfig {
-    /// The page URL fragment that restores this configuration (without `#`).
-    pub fn to_fragment(&self) -> String {
-        let json = serde_json::to_string(self).unwrap_or_default();
-        format!("config={}", percent_encode(&json))
-    }
-
-    /// Reads a URL fragment (with or without `#`). `Ok(None)` when it holds no
-    /// configuration; an error names what is wrong, and nothing is applied.
-    pub fn from_fragment(fragment: &str) -> Result<Option<LiveConfig>, String> {
-        let f = fragment.strip_prefix('#').unwrap_or(fragment);
-        if f.is_empty() {
-            return Ok(None);
-        }
-        if f.len() > MAX_FRAGMENT_BYTES {
-            return Err(format!(
-                "share link: longer than {MAX_FRAGMENT_BYTES} bytes"
-            ));
-        }
-        let Some(encoded) = f.strip_prefix("config=") else {
-            return Err("share link: expected `#config=...`".into());
-        };
-        let json = percent_decode(encoded)?;
-        let mut de = serde_json::Deserializer::from_str(&json);
-        let config: LiveConfig = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            format!(
-                "share link: {}: {}",
-                if path == "." { "config".into() } else { path },
-                e.into_inner()
-            )
-        })?;
-        config
-            .to_vehicle()
-            .map_err(|e| format!("share link: {e}"))?;
-        Ok(Some(config))
-    }
-
     /// A configuration from a scenario file, when the app can fly it
     /// (four motors on the paper's layout, any tilts, spins and speeds).
     pub fn from_scenario(sc: &crate::physics::run::Scenario) -> Result<LiveConfig, String> {
@@ -434,22 +410,18 @@ impl LiveConfig {
         config.arm_m = arm;
         for (c, m) in config.motors.iter_mut().zip(&v.motors) {
             c.tilt_deg = m.tilt_deg();
-            c.spin = m.spin.as_str().into();
+            c.spin = m.spin;
         }
-        let o = &v.options;
         config.options = OptionsConfig {
-            motor_time_constant_s: o.motor_time_constant_s,
-            drag_linear_n_per_m_s: o.drag_linear_n_per_m_s,
-            drag_quadratic_n_per_m2_s2: o.drag_quadratic_n_per_m2_s2,
-            rotor_drag_n_per_m_s_per_rev_s: o.rotor_drag_n_per_m_s_per_rev_s,
+            model: v.options,
             wind_nav_m_s: sc.environment.wind_nav_m_s.to_array(),
         };
         match &sc.run.base_rpm {
             crate::physics::run::BaseRpm::Values(r) => config.set_rpm_commands(r),
             crate::physics::run::BaseRpm::Trim => {
-                if let Ok(t) = crate::physics::trim::trim(v, &sc.environment) {
-                    config.set_rpm_commands(&t.rpm);
-                }
+                let t = crate::physics::trim::trim(v, &sc.environment)
+                    .map_err(|e| format!("run.base_rpm = \"trim\", but {e}"))?;
+                config.set_rpm_commands(&t.rpm);
             }
         }
         config.classify();

@@ -53,9 +53,9 @@ enum Command {
     /// Print a built-in scenario as TOML (trim plus the paper's deltas).
     Scenario {
         /// normal, dihedral or vtail.
-        preset: String,
+        preset: Preset,
         /// hover, yaw, pitch, roll or disturbance.
-        experiment: String,
+        experiment: Experiment,
     },
     /// Run all of the paper's experiments, write CSVs and figures, print metrics.
     Paper {
@@ -88,7 +88,7 @@ enum Command {
     Sweep {
         /// vtail (rear axes toward each other) or dihedral (every axis toward the centre).
         #[arg(long)]
-        preset: String,
+        preset: Preset,
         /// START:STOP:STEP in degrees, inclusive (e.g. 0:45:1).
         #[arg(long = "tilt-deg", default_value = "0:45:1")]
         tilt_deg: String,
@@ -155,15 +155,24 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 outln!("replayed {} rows over {:.3} s", s.rows, s.duration_s);
                 outln!(
                     "max divergence roll : {}",
-                    show(s.max_divergence_roll_rad, s.at_roll_s)
+                    show(
+                        s.max_divergence.roll.map(|d| d.rad),
+                        s.max_divergence.roll.map(|d| d.at_s)
+                    )
                 );
                 outln!(
                     "max divergence pitch: {}",
-                    show(s.max_divergence_pitch_rad, s.at_pitch_s)
+                    show(
+                        s.max_divergence.pitch.map(|d| d.rad),
+                        s.max_divergence.pitch.map(|d| d.at_s)
+                    )
                 );
                 outln!(
                     "max divergence yaw  : {}",
-                    show(s.max_divergence_yaw_rad, s.at_yaw_s)
+                    show(
+                        s.max_divergence.yaw.map(|d| d.rad),
+                        s.max_divergence.yaw.map(|d| d.at_s)
+                    )
                 );
                 if let Some(stop) = &s.stopped {
                     outln!("the simulation stopped early: {stop}");
@@ -198,14 +207,11 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Scenario { preset, experiment } => {
-            let p = Preset::from_key(&preset)
-                .ok_or_else(|| format!("preset `{preset}`: expected normal, dihedral or vtail"))?;
-            let e = Experiment::from_key(&experiment).ok_or_else(|| {
-                format!(
-                    "experiment `{experiment}`: expected hover, yaw, pitch, roll or disturbance"
-                )
-            })?;
-            let sc = experiments::scenario(p, e, &tiltlab::formats::propeller_csv::apc_9x45mr());
+            let sc = experiments::scenario(
+                preset,
+                experiment,
+                &tiltlab::formats::propeller_csv::apc_9x45mr(),
+            );
             outln!(
                 "{}{}",
                 scenario_header(&sc),
@@ -257,13 +263,20 @@ pub fn run(cli: Cli) -> Result<(), String> {
             tilt_deg,
             max_rpm,
             json,
-        } => sweep(&preset, &tilt_deg, max_rpm, json),
+        } => sweep(preset, &tilt_deg, max_rpm, json),
         Command::Px4 {
             command: Px4Command::Export { scenario },
         } => {
             let sc = tiltlab::formats::scenario::load(&scenario).map_err(|e| e.to_string())?;
-            let rpm = sc.base_rpm().unwrap_or_default();
-            let rotors = tiltlab::formats::px4::rotors(&sc.vehicle, &rpm);
+            // KM is taken at the run's base speeds; a vehicle with no trim has none to give.
+            let rpm = sc.base_rpm().map_err(|e| {
+                format!(
+                    "{}: KM needs the motor speeds: {e}; give run.base_rpm explicitly",
+                    scenario.display()
+                )
+            })?;
+            let rotors = tiltlab::formats::px4::rotors(&sc.vehicle, &rpm)
+                .map_err(|e| format!("{}: {e}", scenario.display()))?;
             let text = tiltlab::formats::px4::export_params(
                 &rotors,
                 &format!("from {} (KM at the run's base speeds)", scenario.display()),
@@ -348,12 +361,12 @@ fn parse_range(text: &str) -> Result<Vec<f64>, String> {
     Ok((0..n).map(|k| a + k as f64 * step).collect())
 }
 
-fn sweep(preset: &str, tilt: &str, max_rpm: f64, json: bool) -> Result<(), String> {
-    let p = match Preset::from_key(preset) {
-        Some(p @ (Preset::VTail | Preset::Dihedral)) => p,
-        _ => {
+fn sweep(preset: Preset, tilt: &str, max_rpm: f64, json: bool) -> Result<(), String> {
+    let p = match preset {
+        Preset::VTail | Preset::Dihedral => preset,
+        Preset::Normal => {
             return Err(format!(
-                "--preset: expected vtail or dihedral, got `{preset}`"
+                "--preset: the sweep tilts the V-tail's or the dihedral's motors: vtail or dihedral, got `{preset}`"
             ))
         }
     };

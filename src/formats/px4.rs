@@ -18,11 +18,11 @@ use glam::DVec3;
 use crate::formats::FormatError;
 use crate::physics::presets::Preset;
 use crate::physics::run::{RunSpec, Scenario};
+use crate::physics::vehicle::{Spin, Vehicle};
 use crate::physics::{Environment, State};
 
 /// How long the imported scenario hovers, s (as `tiltlab scenario PRESET hover`).
 pub const HOVER_RUN_S: f64 = 2.0;
-use crate::physics::vehicle::{Spin, Vehicle};
 
 /// One rotor as PX4 describes it.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,23 +33,32 @@ pub struct Px4Rotor {
     pub km: f64,
 }
 
-/// The rotors of `vehicle` at motor speeds `rpm` (KM depends on CT and CP there).
-pub fn rotors(vehicle: &Vehicle, rpm: &[f64]) -> Vec<Px4Rotor> {
-    vehicle
+/// The rotors of `vehicle` at motor speeds `rpm`, one per motor (KM, the
+/// torque-to-thrust ratio, depends on CT and CP there).
+pub fn rotors(vehicle: &Vehicle, rpm: &[f64]) -> Result<Vec<Px4Rotor>, FormatError> {
+    if rpm.len() != vehicle.motors.len() {
+        return Err(FormatError::key(
+            "rpm",
+            format!(
+                "KM needs one speed per motor: {} motors, {} speeds",
+                vehicle.motors.len(),
+                rpm.len()
+            ),
+        ));
+    }
+    Ok(vehicle
         .motors
         .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            let tq = m
-                .propeller
-                .torque_to_thrust_m(rpm.get(i).copied().unwrap_or(5000.0));
+        .zip(rpm)
+        .map(|(m, &rpm)| {
+            let tq = m.propeller.torque_to_thrust_m(rpm);
             Px4Rotor {
                 position_m: m.position_body_m,
                 axis: m.thrust_dir_body(),
                 km: m.spin.sign() * tq,
             }
         })
-        .collect()
+        .collect())
 }
 
 /// QGroundControl parameter file text for `rotors`.

@@ -8,6 +8,7 @@
 
 use nalgebra::DMatrix;
 
+use crate::physics::axes::{Axis, PerAxis};
 use crate::physics::vehicle::Vehicle;
 
 /// The 6 x N effectiveness matrix (N per N of thrust; N m per N) at speeds `rpm`.
@@ -34,13 +35,11 @@ pub struct Authority {
     /// The largest roll, pitch and yaw moment (N m) the motors can add in
     /// both directions while holding the vertical force and the other two
     /// moments, each motor between 0 and `max_rpm` (see [`authority`]).
-    pub roll_n_m: f64,
-    pub pitch_n_m: f64,
-    pub yaw_n_m: f64,
+    pub moment_n_m: PerAxis<f64>,
     /// Rank of the 4 x N block [Fz; L; M; N] of the effectiveness matrix.
     pub rank: usize,
     /// Axes the motors cannot move independently (empty when rank is 4).
-    pub uncontrollable: Vec<&'static str>,
+    pub uncontrollable: Vec<Axis>,
 }
 
 /// Rows Fz, L, M, N of the effectiveness matrix.
@@ -73,16 +72,16 @@ pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f
     let pinv = svd
         .pseudo_inverse(tol)
         .unwrap_or_else(|_| DMatrix::zeros(n, 4));
-    let mut out = [0.0; 3];
+    let mut moment_n_m = PerAxis::default();
     let mut uncontrollable = Vec::new();
-    for (axis, name) in ["roll", "pitch", "yaw"].iter().enumerate() {
+    for axis in Axis::ALL {
         let mut e = nalgebra::DVector::zeros(4);
-        e[axis + 1] = 1.0;
+        e[axis.index() + 1] = 1.0;
         let df = &pinv * &e;
         // Does the allocation really produce the unit moment (else the axis is not independent)?
         let achieved = &c * &df;
         if (achieved - &e).amax() > 1e-6 {
-            uncontrollable.push(*name);
+            uncontrollable.push(axis);
             continue;
         }
         // Largest t >= 0 with 0 <= f_trim + t df <= f_max, and likewise for -df.
@@ -98,12 +97,10 @@ pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f
                 }
             })
         };
-        out[axis] = reach(1.0).min(reach(-1.0)).max(0.0);
+        moment_n_m[axis] = reach(1.0).min(reach(-1.0)).max(0.0);
     }
     Authority {
-        roll_n_m: out[0],
-        pitch_n_m: out[1],
-        yaw_n_m: out[2],
+        moment_n_m,
         rank,
         uncontrollable,
     }

@@ -9,10 +9,12 @@
 //! body b is FRD (x forward, y right, z down) with its origin at the centre
 //! of gravity. Attitude is the unit quaternion `nav_from_body`.
 
+pub mod axes;
 pub mod control;
 pub mod dynamics;
 pub mod effectiveness;
 pub mod error;
+pub mod names;
 pub mod presets;
 pub mod propeller;
 pub mod run;
@@ -20,6 +22,7 @@ pub mod sim;
 pub mod trim;
 pub mod vehicle;
 
+pub use axes::{Axis, PerAxis};
 pub use dynamics::{MotorOutput, State, Wrench};
 pub use error::ModelError;
 pub use propeller::{Coefficients, Propeller, PropellerTable};

@@ -2,6 +2,7 @@
 
 use glam::DVec3;
 
+use crate::physics::names::{named_impls, Named};
 use crate::physics::propeller::Propeller;
 use crate::physics::vehicle::{Motor, Options, Spin, Vehicle};
 
@@ -28,16 +29,34 @@ pub enum Preset {
     VTail,
 }
 
-impl Preset {
-    pub const ALL: [Preset; 3] = [Preset::Normal, Preset::Dihedral, Preset::VTail];
+impl Named for Preset {
+    const WHAT: &'static str = "preset";
+    const ALL: &'static [Self] = &Preset::ALL;
 
-    /// The CLI and scenario name: `normal`, `dihedral`, `vtail`.
-    pub fn key(self) -> &'static str {
+    fn key(self) -> &'static str {
         match self {
             Preset::Normal => "normal",
             Preset::Dihedral => "dihedral",
             Preset::VTail => "vtail",
         }
+    }
+
+    fn aliases(self) -> &'static [&'static str] {
+        match self {
+            Preset::VTail => &["v-tail"],
+            _ => &[],
+        }
+    }
+}
+
+named_impls!(Preset);
+
+impl Preset {
+    pub const ALL: [Preset; 3] = [Preset::Normal, Preset::Dihedral, Preset::VTail];
+
+    /// The CLI and scenario name: `normal`, `dihedral`, `vtail`.
+    pub fn key(self) -> &'static str {
+        Named::key(self)
     }
 
     /// A name for people: "Normal", "Dihedral", "V-tail".
@@ -49,14 +68,9 @@ impl Preset {
         }
     }
 
-    /// Parses a key (also accepts `v-tail`).
+    /// Parses a key (also accepts `v-tail`); `str::parse` gives the error.
     pub fn from_key(key: &str) -> Option<Self> {
-        match key.to_ascii_lowercase().as_str() {
-            "normal" => Some(Preset::Normal),
-            "dihedral" => Some(Preset::Dihedral),
-            "vtail" | "v-tail" => Some(Preset::VTail),
-            _ => None,
-        }
+        key.parse().ok()
     }
 
     /// The tilts `[beta_x, beta_y]` (deg) of each motor, in paper order M1..M4.

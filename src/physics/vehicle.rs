@@ -3,6 +3,7 @@
 use glam::DVec3;
 
 use crate::physics::error::{finite, positive, ModelError};
+use crate::physics::names::{named_impls, Named};
 use crate::physics::propeller::Propeller;
 
 /// Spin direction seen from above (looking down the body z axis).
@@ -33,12 +34,23 @@ impl Spin {
 
     /// `"cw"` or `"ccw"`, as in scenario files.
     pub fn as_str(self) -> &'static str {
+        self.key()
+    }
+}
+
+impl Named for Spin {
+    const WHAT: &'static str = "spin";
+    const ALL: &'static [Self] = &[Spin::Cw, Spin::Ccw];
+
+    fn key(self) -> &'static str {
         match self {
             Spin::Ccw => "ccw",
             Spin::Cw => "cw",
         }
     }
 }
+
+named_impls!(Spin);
 
 /// Tilts at or beyond this magnitude are rejected: `tan` grows without bound at 90 deg.
 pub const MAX_TILT_DEG: f64 = 89.0;
@@ -98,8 +110,10 @@ impl Default for Environment {
     }
 }
 
-/// Optional effects beyond the paper; all off in the paper presets.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Optional effects beyond the paper; all off in the paper presets. The
+/// scenario file's `[options]` table and the app's options are this struct.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Options {
     /// First-order motor lag time constant, s (0 = the speed follows the command at once).
     pub motor_time_constant_s: f64,
@@ -196,6 +210,13 @@ impl Vehicle {
             }
         }
         Ok(())
+    }
+}
+
+impl Options {
+    /// Whether every option is off (the paper's model).
+    pub fn is_off(&self) -> bool {
+        *self == Self::default()
     }
 }
 

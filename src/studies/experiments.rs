@@ -7,6 +7,9 @@
 
 use glam::DVec3;
 
+use crate::physics::names::{named_impls, Named};
+use crate::physics::Axis;
+
 use crate::physics::dynamics::State;
 use crate::physics::presets::{Preset, VTAIL_YAW_MASS_KG};
 use crate::physics::propeller::Propeller;
@@ -29,6 +32,23 @@ pub enum Experiment {
     Disturbance,
 }
 
+impl Named for Experiment {
+    const WHAT: &'static str = "experiment";
+    const ALL: &'static [Self] = &Experiment::ALL;
+
+    fn key(self) -> &'static str {
+        match self {
+            Experiment::Hover => "hover",
+            Experiment::Yaw => "yaw",
+            Experiment::Pitch => "pitch",
+            Experiment::Roll => "roll",
+            Experiment::Disturbance => "disturbance",
+        }
+    }
+}
+
+named_impls!(Experiment);
+
 impl Experiment {
     pub const ALL: [Experiment; 5] = [
         Experiment::Hover,
@@ -38,21 +58,23 @@ impl Experiment {
         Experiment::Disturbance,
     ];
 
+    /// The CLI name: `hover`, `yaw`, `pitch`, `roll`, `disturbance`.
     pub fn key(self) -> &'static str {
-        match self {
-            Experiment::Hover => "hover",
-            Experiment::Yaw => "yaw",
-            Experiment::Pitch => "pitch",
-            Experiment::Roll => "roll",
-            Experiment::Disturbance => "disturbance",
-        }
+        Named::key(self)
     }
 
+    /// Parses a key; `str::parse` gives the error.
     pub fn from_key(key: &str) -> Option<Self> {
-        Self::ALL
-            .into_iter()
-            .find(|e| e.key() == key.to_ascii_lowercase())
+        key.parse().ok()
     }
+
+    /// The manoeuvres the app replays (all but hover).
+    pub const MANOEUVRES: [Experiment; 4] = [
+        Experiment::Yaw,
+        Experiment::Pitch,
+        Experiment::Roll,
+        Experiment::Disturbance,
+    ];
 
     /// Per-motor rpm deltas (M1..M4) of the manoeuvre, if it is an rpm pulse.
     pub fn delta_rpm(self) -> Option<[f64; 4]> {
@@ -81,12 +103,12 @@ impl Experiment {
         }
     }
 
-    /// The body axis the manoeuvre turns about (0 roll/x, 1 pitch/y, 2 yaw/z).
-    pub fn axis(self) -> usize {
+    /// The body axis the manoeuvre turns about.
+    pub fn axis(self) -> Axis {
         match self {
-            Experiment::Roll | Experiment::Disturbance | Experiment::Hover => 0,
-            Experiment::Pitch => 1,
-            Experiment::Yaw => 2,
+            Experiment::Roll | Experiment::Disturbance | Experiment::Hover => Axis::Roll,
+            Experiment::Pitch => Axis::Pitch,
+            Experiment::Yaw => Axis::Yaw,
         }
     }
 
@@ -150,11 +172,11 @@ pub fn scenario(preset: Preset, experiment: Experiment, propeller: &Propeller) -
 }
 
 /// Peak absolute body rate about `axis` in `[t0, t0 + window]`, rad/s.
-pub fn peak_rate(records: &[StepRecord], axis: usize, t0_s: f64, window_s: f64) -> f64 {
+pub fn peak_rate(records: &[StepRecord], axis: Axis, t0_s: f64, window_s: f64) -> f64 {
     records
         .iter()
         .filter(|r| r.t_s >= t0_s - 1e-9 && r.t_s <= t0_s + window_s + 1e-9)
-        .map(|r| r.state.rate_body_rad_s[axis].abs())
+        .map(|r| axis.of(r.state.rate_body_rad_s).abs())
         .fold(0.0, f64::max)
 }
 

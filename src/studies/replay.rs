@@ -40,6 +40,7 @@ use crate::physics::run::Scenario;
 use crate::physics::sim::{Inputs, Simulator};
 use crate::physics::trim::rpm_for_static_thrust;
 use crate::physics::vehicle::Vehicle;
+use crate::physics::PerAxis;
 
 // ------------------------------------------------------------ replay
 
@@ -132,21 +133,44 @@ pub struct ReplayRow {
     pub rpm: Vec<f64>,
 }
 
+/// The largest divergence of one angle over a replay.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Divergence {
+    /// The largest |simulated - measured|, rad.
+    pub rad: f64,
+    /// When it was largest, s.
+    pub at_s: f64,
+}
+
 /// The replay's result.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ReplaySummary {
-    /// Largest |simulated - measured| per angle, rad (None where the log has no such column).
-    pub max_divergence_roll_rad: Option<f64>,
-    pub max_divergence_pitch_rad: Option<f64>,
-    pub max_divergence_yaw_rad: Option<f64>,
-    /// Times of those largest divergences, s.
-    pub at_roll_s: Option<f64>,
-    pub at_pitch_s: Option<f64>,
-    pub at_yaw_s: Option<f64>,
+    /// Largest divergence per Euler angle (None where the log has no such column).
+    pub max_divergence: PerAxis<Option<Divergence>>,
     pub rows: usize,
     pub duration_s: f64,
     /// Set when the simulation diverged before the log's end (compared up to there).
     pub stopped: Option<String>,
+}
+
+impl serde::Serialize for ReplaySummary {
+    /// The flat JSON of `tiltlab replay --json`: `max_divergence_roll_rad`,
+    /// `at_roll_s`, ... for each angle (null where not logged), `rows`,
+    /// `duration_s`, `stopped`.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(9))?;
+        for (axis, d) in self.max_divergence.iter() {
+            m.serialize_entry(&format!("max_divergence_{axis}_rad"), &d.map(|d| d.rad))?;
+        }
+        for (axis, d) in self.max_divergence.iter() {
+            m.serialize_entry(&format!("at_{axis}_s"), &d.map(|d| d.at_s))?;
+        }
+        m.serialize_entry("rows", &self.rows)?;
+        m.serialize_entry("duration_s", &self.duration_s)?;
+        m.serialize_entry("stopped", &self.stopped)?;
+        m.end()
+    }
 }
 
 /// The log's motor speeds, rpm (with the corrections' factors), row by row.
@@ -281,12 +305,9 @@ pub fn replay(
         }
     }
     let summary = ReplaySummary {
-        max_divergence_roll_rad: max[0].map(|m| m.0),
-        max_divergence_pitch_rad: max[1].map(|m| m.0),
-        max_divergence_yaw_rad: max[2].map(|m| m.0),
-        at_roll_s: max[0].map(|m| m.1),
-        at_pitch_s: max[1].map(|m| m.1),
-        at_yaw_s: max[2].map(|m| m.1),
+        max_divergence: PerAxis::from_fn(|a| {
+            max[a.index()].map(|(rad, at_s)| Divergence { rad, at_s })
+        }),
         rows: out.len(),
         duration_s: t_end - t0,
         stopped,

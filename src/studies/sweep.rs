@@ -9,6 +9,7 @@ use rayon::prelude::*;
 
 use crate::physics::effectiveness::{authority, static_power_w};
 use crate::physics::vehicle::Vehicle;
+use crate::physics::Axis;
 
 /// Maps `f` over `0..n` on `threads` threads (0 = rayon's global pool, all
 /// cores), keeping the order. Where a pool of `threads` cannot be built (no
@@ -38,7 +39,7 @@ pub struct SweepPoint {
     pub hover_power_w: f64,
     pub trim_rpm: Vec<f64>,
     pub rank: usize,
-    pub uncontrollable: Vec<&'static str>,
+    pub uncontrollable: Vec<Axis>,
 }
 
 /// The preset's geometry with its characteristic tilt set to `tilt_deg`
@@ -84,9 +85,9 @@ pub fn tilt_sweep(
         let a = authority(&v, env.air_density_kg_m3, &t.rpm, max_rpm);
         Ok(SweepPoint {
             tilt_deg,
-            yaw_authority_n_m: a.yaw_n_m,
-            pitch_authority_n_m: a.pitch_n_m,
-            roll_authority_n_m: a.roll_n_m,
+            yaw_authority_n_m: a.moment_n_m.yaw,
+            pitch_authority_n_m: a.moment_n_m.pitch,
+            roll_authority_n_m: a.moment_n_m.roll,
             hover_power_w: static_power_w(&v, env.air_density_kg_m3, &t.rpm),
             trim_rpm: t.rpm,
             rank: a.rank,

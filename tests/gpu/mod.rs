@@ -2,8 +2,8 @@
 #![allow(dead_code)]
 
 use eframe::egui_wgpu::wgpu;
-use tiltlab::app::render::render_offscreen;
-use tiltlab::app::scene::Mesh;
+use tiltlab::app::view::render::render_offscreen;
+use tiltlab::app::view::scene::Mesh;
 
 pub fn device() -> (wgpu::Device, wgpu::Queue, String) {
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {

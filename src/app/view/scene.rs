@@ -4,7 +4,7 @@
 
 use glam::{DVec3, Quat, Vec3};
 
-use crate::app::camera::render_from_nav;
+use crate::app::view::camera::render_from_nav;
 use crate::physics::{MotorOutput, Spin, State, Vehicle};
 
 /// One vertex: position, normal (zero for unlit), linear RGBA colour.

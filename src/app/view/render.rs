@@ -7,7 +7,7 @@ use eframe::egui_wgpu::{self, wgpu};
 use glam::Mat4;
 use wgpu::util::DeviceExt;
 
-use crate::app::scene::{Mesh, Vertex};
+use crate::app::view::scene::{Mesh, Vertex};
 
 /// The scene shader (validated by naga in a test).
 pub const SCENE_WGSL: &str = include_str!("shaders/scene.wgsl");

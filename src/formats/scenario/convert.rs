@@ -1,215 +1,20 @@
-//! Scenario files (TOML): a vehicle, its environment and a run with inputs.
-//!
-//! The file types mirror the TOML one to one and reject unknown keys; the
-//! conversion to the model's types checks every value and names its key path.
+//! The scenario file's types to the model's and back: every value checked,
+//! every error naming its key path.
 
 use std::path::Path;
 
 use glam::DVec3;
-use serde::{Deserialize, Serialize};
 
+use super::*;
 use crate::formats::per3::parse_per3;
 use crate::formats::propeller_csv::{self, APC_9X45MR_DIAMETER_M, APC_9X45MR_KEY};
 use crate::formats::FormatError;
-use crate::physics::control::{Gains, Setpoint};
+use crate::physics::control::Setpoint;
 use crate::physics::dynamics::{quat_from_euler, State};
 use crate::physics::error::finite;
 use crate::physics::propeller::{Propeller, PropellerKind};
 use crate::physics::run::{BaseRpm, Disturbance, Pulse, RunSpec, Scenario, MAX_STEPS};
-use crate::physics::vehicle::{Environment, Motor, Options, Spin, Vehicle};
-
-// ---------------------------------------------------------------- file types
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct ScenarioFile {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub name: Option<String>,
-    pub vehicle: VehicleFile,
-    #[serde(default)]
-    pub environment: EnvironmentFile,
-    pub propeller: PropellerFile,
-    pub motors: Vec<MotorFile>,
-    #[serde(default, skip_serializing_if = "OptionsFile::is_default")]
-    pub options: OptionsFile,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub initial: Option<InitialFile>,
-    /// The stabilising controller's gains; present = the run flies under it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub controller: Option<Gains>,
-    pub run: RunFile,
-}
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct VehicleFile {
-    pub mass_kg: f64,
-    pub inertia_kg_m2: [f64; 3],
-    pub rotor_inertia_kg_m2: f64,
-}
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct EnvironmentFile {
-    #[serde(default = "default_rho")]
-    pub air_density_kg_m3: f64,
-    #[serde(default = "default_g")]
-    pub gravity_m_s2: f64,
-    #[serde(default, skip_serializing_if = "is_zero3")]
-    pub wind_nav_m_s: [f64; 3],
-}
-
-fn default_rho() -> f64 {
-    1.225
-}
-fn default_g() -> f64 {
-    9.81
-}
-fn is_zero3(v: &[f64; 3]) -> bool {
-    v.iter().all(|x| *x == 0.0)
-}
-
-impl Default for EnvironmentFile {
-    fn default() -> Self {
-        Self {
-            air_density_kg_m3: default_rho(),
-            gravity_m_s2: default_g(),
-            wind_nav_m_s: [0.0; 3],
-        }
-    }
-}
-
-/// `data = "apc-9x4.5mr"` (shipped), `file = "path"` (PER3 `.dat` or CSV), or `ct` and `cp`.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct PropellerFile {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub data: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub file: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub diameter_m: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ct: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cp: Option<f64>,
-}
-
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum SpinFile {
-    Cw,
-    Ccw,
-}
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct MotorFile {
-    pub position_m: [f64; 3],
-    #[serde(default)]
-    pub tilt_deg: [f64; 2],
-    pub spin: SpinFile,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub propeller: Option<PropellerFile>,
-}
-
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct OptionsFile {
-    #[serde(default)]
-    pub motor_time_constant_s: f64,
-    #[serde(default)]
-    pub drag_linear_n_per_m_s: f64,
-    #[serde(default)]
-    pub drag_quadratic_n_per_m2_s2: f64,
-    #[serde(default)]
-    pub rotor_drag_n_per_m_s_per_rev_s: f64,
-}
-
-impl OptionsFile {
-    fn is_default(&self) -> bool {
-        *self == Self::default()
-    }
-}
-
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct InitialFile {
-    #[serde(default)]
-    pub position_nav_m: [f64; 3],
-    #[serde(default)]
-    pub velocity_nav_m_s: [f64; 3],
-    /// Roll, pitch, yaw in degrees.
-    #[serde(default)]
-    pub euler_deg: [f64; 3],
-    #[serde(default)]
-    pub rate_body_rad_s: [f64; 3],
-}
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(untagged)]
-pub enum BaseRpmFile {
-    Values(Vec<f64>),
-    Word(String),
-}
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct RunFile {
-    pub duration_s: f64,
-    #[serde(default = "default_dt")]
-    pub dt_s: f64,
-    pub base_rpm: BaseRpmFile,
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub steps: Vec<StepFile>,
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub disturbances: Vec<DisturbanceFile>,
-    /// Controller setpoints (only with a `[controller]` table); overlapping ones add.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub setpoints: Vec<SetpointFile>,
-}
-
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct SetpointFile {
-    pub start_s: f64,
-    pub duration_s: f64,
-    #[serde(default)]
-    pub roll_deg: f64,
-    #[serde(default)]
-    pub pitch_deg: f64,
-    #[serde(default)]
-    pub roll_rate_deg_s: f64,
-    #[serde(default)]
-    pub pitch_rate_deg_s: f64,
-    #[serde(default)]
-    pub yaw_rate_deg_s: f64,
-    #[serde(default)]
-    pub climb_m_s: f64,
-}
-
-fn default_dt() -> f64 {
-    0.001
-}
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct StepFile {
-    pub start_s: f64,
-    pub duration_s: f64,
-    pub delta_rpm: Vec<f64>,
-}
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct DisturbanceFile {
-    pub start_s: f64,
-    pub duration_s: f64,
-    #[serde(default)]
-    pub torque_body_n_m: [f64; 3],
-    #[serde(default)]
-    pub force_body_n: [f64; 3],
-}
+use crate::physics::vehicle::{Environment, Motor, Vehicle};
 
 fn invalid(field: impl Into<String>, message: impl Into<String>) -> FormatError {
     FormatError::key(field, message)
@@ -332,27 +137,6 @@ pub fn propeller_to_file(p: &Propeller) -> PropellerFile {
 }
 
 impl ScenarioFile {
-    /// Parses TOML text, naming the key path of any error.
-    pub fn from_toml(text: &str) -> Result<Self, FormatError> {
-        let de = toml::Deserializer::parse(text)
-            .map_err(|e| invalid("toml", one_line(&e.to_string())))?;
-        serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let field = if path == "." || path.is_empty() {
-                "scenario".to_owned()
-            } else {
-                path
-            };
-            invalid(field, one_line(&e.into_inner().to_string()))
-        })
-    }
-
-    /// Writes TOML that [`ScenarioFile::from_toml`] reads back.
-    pub fn to_toml(&self) -> String {
-        // Serialising plain structs of numbers and strings cannot fail.
-        toml::to_string(self).unwrap_or_else(|e| format!("# could not write TOML: {e}\n"))
-    }
-
     /// Checks every value and builds the scenario.
     pub fn to_scenario(&self, base_dir: Option<&Path>) -> Result<Scenario, FormatError> {
         let v = &self.vehicle;
@@ -383,10 +167,7 @@ impl ScenarioFile {
                 position_body_m: vec3(&format!("motors[{i}].position_m"), m.position_m)?,
                 tilt_x_rad: m.tilt_deg[0].to_radians(),
                 tilt_y_rad: m.tilt_deg[1].to_radians(),
-                spin: match m.spin {
-                    SpinFile::Cw => Spin::Cw,
-                    SpinFile::Ccw => Spin::Ccw,
-                },
+                spin: m.spin,
                 propeller,
             });
         }
@@ -395,12 +176,7 @@ impl ScenarioFile {
             inertia_kg_m2: DVec3::from_array(v.inertia_kg_m2),
             rotor_inertia_kg_m2: v.rotor_inertia_kg_m2,
             motors,
-            options: Options {
-                motor_time_constant_s: self.options.motor_time_constant_s,
-                drag_linear_n_per_m_s: self.options.drag_linear_n_per_m_s,
-                drag_quadratic_n_per_m2_s2: self.options.drag_quadratic_n_per_m2_s2,
-                rotor_drag_n_per_m_s_per_rev_s: self.options.rotor_drag_n_per_m_s_per_rev_s,
-            },
+            options: self.options,
         };
         vehicle.validate()?;
         let e = &self.environment;
@@ -577,10 +353,6 @@ impl ScenarioFile {
     }
 }
 
-fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
-}
-
 impl ScenarioFile {
     /// The file form of this scenario.
     pub fn from_scenario(sc: &Scenario) -> ScenarioFile {
@@ -599,15 +371,11 @@ impl ScenarioFile {
                 MotorFile {
                     position_m: m.position_body_m.to_array(),
                     tilt_deg: m.tilt_deg(),
-                    spin: match m.spin {
-                        Spin::Cw => SpinFile::Cw,
-                        Spin::Ccw => SpinFile::Ccw,
-                    },
+                    spin: m.spin,
                     propeller: (p != default_prop).then_some(p),
                 }
             })
             .collect();
-        let o = &sc.vehicle.options;
         let init = &sc.initial;
         let eul = init.euler_rad();
         let initial = (*init != State::default()).then(|| InitialFile {
@@ -630,12 +398,7 @@ impl ScenarioFile {
             },
             propeller: default_prop,
             motors,
-            options: OptionsFile {
-                motor_time_constant_s: o.motor_time_constant_s,
-                drag_linear_n_per_m_s: o.drag_linear_n_per_m_s,
-                drag_quadratic_n_per_m2_s2: o.drag_quadratic_n_per_m2_s2,
-                rotor_drag_n_per_m_s_per_rev_s: o.rotor_drag_n_per_m_s_per_rev_s,
-            },
+            options: sc.vehicle.options,
             initial,
             controller: sc.controller.clone(),
             run: RunFile {
@@ -684,27 +447,4 @@ impl ScenarioFile {
             },
         }
     }
-}
-
-/// Reads and checks a scenario file; errors name the file and the key.
-pub fn load(path: &Path) -> Result<Scenario, FormatError> {
-    let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| FormatError {
-        file: Some(file.clone()),
-        line: None,
-        column: None,
-        key: None,
-        message: e.to_string(),
-    })?;
-    let text = std::str::from_utf8(&bytes).map_err(|e| FormatError {
-        file: Some(file.clone()),
-        line: None,
-        column: None,
-        key: None,
-        message: format!("not valid UTF-8 (byte {})", e.valid_up_to()),
-    })?;
-    let dir = path.parent().unwrap_or_else(|| Path::new("."));
-    ScenarioFile::from_toml(text)
-        .and_then(|f| f.to_scenario(Some(dir)))
-        .map_err(|e| e.in_file(file))
 }

@@ -1,0 +1,242 @@
+//! The embedding API's side of the live simulation: `setConfig` patches,
+//! `getState()` (a [`LiveState`], serialised), and the scenario download.
+
+use serde::Serialize;
+
+use crate::app::config::ConfigPatch;
+use crate::app::live::{LiveSim, DT_S, MAX_GHOSTS};
+use crate::physics::control::Sticks;
+use crate::physics::run::{BaseRpm, RunSpec, Scenario};
+use crate::physics::State;
+use crate::physics::{Axis, Spin};
+
+/// The result of a finished manoeuvre.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PeakReport {
+    pub experiment: &'static str,
+    /// The body axis: `roll` (rate p), `pitch` (q) or `yaw` (r).
+    pub axis: Axis,
+    pub peak_rate_rad_s: f64,
+}
+
+/// A compared configuration in `getState().ghosts`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GhostState {
+    pub label: String,
+    /// Z-Y-X Euler angles, rad.
+    pub roll: f64,
+    pub pitch: f64,
+    pub yaw: f64,
+    /// Yaw rate about body z, rad/s.
+    pub r: f64,
+    /// Why it stopped, if it did.
+    pub stopped: Option<String>,
+}
+
+/// `window.tiltlab.getState()`: the live simulation as the page sees it.
+/// Angles in rad, rates in rad/s, SI units; `tilt_deg` in degrees.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LiveState {
+    /// Simulated time, s.
+    pub t: f64,
+    /// Z-Y-X Euler angles, rad.
+    pub roll: f64,
+    pub pitch: f64,
+    pub yaw: f64,
+    /// Body rates about x, y, z, rad/s.
+    pub p: f64,
+    pub q: f64,
+    pub r: f64,
+    pub position_nav_m: [f64; 3],
+    pub velocity_nav_m_s: [f64; 3],
+    /// Per motor: speed, rpm.
+    pub rpm: Vec<f64>,
+    /// Per motor: the commanded speed, rpm.
+    pub rpm_command: Vec<f64>,
+    /// Per motor: `[beta_x, beta_y]`, deg.
+    pub tilt_deg: Vec<[f64; 2]>,
+    /// Per motor: `"cw"` or `"ccw"`.
+    pub spin: Vec<Spin>,
+    /// Per motor: thrust, N.
+    pub thrust_n: Vec<f64>,
+    /// Per motor: the unit thrust direction in body axes.
+    pub thrust_dir_body: Vec<[f64; 3]>,
+    /// Per motor: advance ratio.
+    pub j: Vec<f64>,
+    /// Per motor: axial airspeed through the disc, m/s.
+    pub v_axial_m_s: Vec<f64>,
+    /// `normal`, `dihedral`, `vtail` or `custom`.
+    pub preset: &'static str,
+    pub mass_kg: f64,
+    pub paused: bool,
+    pub time_scale: f64,
+    /// Simulated time dropped because frames came too slowly, s.
+    pub behind_s: f64,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// The graphics backend (`gl`, `browserwebgpu`, `vulkan`, ...).
+    pub backend: String,
+    /// The manoeuvre being replayed (`yaw`, ...), if any.
+    pub manoeuvre: Option<&'static str>,
+    pub last_peak: Option<PeakReport>,
+    pub notice: Option<String>,
+    pub stabilised: bool,
+    /// `[roll, pitch, yaw, throttle]`, each in -1..=1.
+    pub sticks: [f64; 4],
+    pub ghosts: Vec<GhostState>,
+}
+
+impl LiveSim {
+    /// The state the embedding API reports.
+    pub fn live_state(&self, backend: &str) -> LiveState {
+        let s = self.state();
+        let e = s.euler_rad();
+        let out = self.motor_outputs();
+        LiveState {
+            t: self.t_s(),
+            roll: e.x,
+            pitch: e.y,
+            yaw: e.z,
+            p: s.rate_body_rad_s.x,
+            q: s.rate_body_rad_s.y,
+            r: s.rate_body_rad_s.z,
+            position_nav_m: s.position_nav_m.to_array(),
+            velocity_nav_m_s: s.velocity_nav_m_s.to_array(),
+            rpm: out.iter().map(|o| o.rpm).collect(),
+            rpm_command: self.config.rpm_commands(),
+            tilt_deg: self.config.motors.iter().map(|m| m.tilt_deg).collect(),
+            spin: self.config.motors.iter().map(|m| m.spin).collect(),
+            thrust_n: out.iter().map(|o| o.thrust_n).collect(),
+            thrust_dir_body: self
+                .vehicle()
+                .motors
+                .iter()
+                .map(|m| m.thrust_dir_body().to_array())
+                .collect(),
+            j: out.iter().map(|o| o.j).collect(),
+            v_axial_m_s: out.iter().map(|o| o.v_axial_m_s).collect(),
+            preset: self.config.preset_key(),
+            mass_kg: self.config.mass_kg,
+            paused: self.paused,
+            time_scale: self.time_scale,
+            behind_s: self.behind_s,
+            steps: self.steps_total(),
+            backend: backend.to_owned(),
+            manoeuvre: self.manoeuvre().map(|e| e.key()),
+            last_peak: self.last_peak,
+            notice: self.notice.clone(),
+            stabilised: self.stabilised(),
+            sticks: [
+                self.sticks.roll,
+                self.sticks.pitch,
+                self.sticks.yaw,
+                self.sticks.throttle,
+            ],
+            ghosts: self
+                .ghosts
+                .iter()
+                .map(|g| {
+                    let e = g.state().euler_rad();
+                    GhostState {
+                        label: g.label.clone(),
+                        roll: e.x,
+                        pitch: e.y,
+                        yaw: e.z,
+                        r: g.state().rate_body_rad_s.z,
+                        stopped: g.stopped.clone(),
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// `window.tiltlab.getState()` as JSON.
+    pub fn state_json(&self, backend: &str) -> String {
+        // A struct of numbers, strings and options: serialising cannot fail.
+        serde_json::to_string(&self.live_state(backend))
+            .unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+    }
+
+    /// Applies a JSON patch (the embedding API), atomically.
+    pub fn apply_patch_json(&mut self, json: &str) -> Result<(), String> {
+        let patch = ConfigPatch::from_json(json)?;
+        let mut config = self.config.clone();
+        patch.apply_to(&mut config)?;
+        let sticks = match patch.sticks {
+            Some(st) => {
+                for (k, v) in st.iter().enumerate() {
+                    if !(v.is_finite() && (-1.0..=1.0).contains(v)) {
+                        return Err(format!("sticks[{k}]: must be within -1..=1, got {v}"));
+                    }
+                }
+                Some(Sticks {
+                    roll: st[0],
+                    pitch: st[1],
+                    yaw: st[2],
+                    throttle: st[3],
+                })
+            }
+            None => None,
+        };
+        if let Some(presets) = &patch.compare {
+            if presets.len() > MAX_GHOSTS {
+                return Err(format!(
+                    "compare: at most {MAX_GHOSTS} presets, got {}",
+                    presets.len()
+                ));
+            }
+        }
+        self.set_config(config)?;
+        if patch.trim == Some(true) {
+            self.trim();
+        }
+        if let Some(s) = sticks {
+            self.sticks = s;
+        }
+        if let Some(presets) = patch.compare {
+            self.ghosts.clear();
+            for p in presets {
+                self.add_ghost(
+                    p.label(),
+                    Some(p),
+                    p.vehicle(&crate::formats::propeller_csv::apc_9x45mr()),
+                )?;
+            }
+        }
+        if patch.reset == Some(true) {
+            self.reset();
+        }
+        if let Some(on) = patch.stabilised {
+            self.set_stabilised(on)?;
+        }
+        if let Some(p) = patch.paused {
+            self.paused = p;
+        }
+        if let Some(t) = patch.time_scale {
+            self.time_scale = t;
+        }
+        Ok(())
+    }
+
+    /// The current configuration as a scenario file (10 s at the current commands).
+    pub fn scenario_toml(&self) -> Result<String, String> {
+        let sc = Scenario {
+            name: format!("tiltlab-{}", self.config.preset_key()),
+            vehicle: self.vehicle().clone(),
+            environment: *self.environment(),
+            initial: State::default(),
+            controller: None,
+            run: RunSpec {
+                base_rpm: BaseRpm::Values(self.config.rpm_commands()),
+                ..RunSpec::hover(10.0)
+            },
+        };
+        debug_assert_eq!(sc.run.dt_s, DT_S);
+        let text = crate::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml();
+        // Check it reads back before offering it.
+        crate::formats::scenario::ScenarioFile::from_toml(&text)
+            .and_then(|f| f.to_scenario(None))
+            .map_err(|e| e.to_string())?;
+        Ok(text)
+    }
+}

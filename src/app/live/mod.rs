@@ -1,0 +1,475 @@
+//! The live simulation behind the app: the main [`Flight`] and the compared
+//! ones (ghosts) paced to real time, the manual motor commands, replayed
+//! manoeuvres and the pilot's sticks. No egui in here; the embedding API's
+//! patch and state are in [`api`].
+
+pub mod api;
+pub mod flight;
+
+use crate::app::config::LiveConfig;
+use crate::physics::control::{Controller, Gains, Sticks};
+use crate::physics::presets::{Preset, VTAIL_YAW_MASS_KG};
+use crate::physics::run::RunSpec;
+use crate::physics::{Environment, ModelError, MotorOutput, State, Vehicle};
+use crate::studies::experiments::{self, Experiment, PEAK_WINDOW_S};
+
+pub use api::PeakReport;
+pub use flight::{Flight, Sample, DT_S, HISTORY_S, SAMPLE_EVERY_STEPS};
+
+/// Most simulated time one frame may catch up on; beyond it the lag is
+/// dropped and counted in [`LiveSim::behind_s`] (shown in the app).
+pub const MAX_CATCH_UP_S: f64 = 0.25;
+
+/// The most configurations compared beside the main one.
+pub const MAX_GHOSTS: usize = 2;
+
+/// A manoeuvre being replayed.
+#[derive(Clone, Debug)]
+struct Manoeuvre {
+    experiment: Experiment,
+    run: RunSpec,
+    base_rpm: Vec<f64>,
+    peak: f64,
+}
+
+/// A configuration flown beside the main one from the same inputs (compare mode).
+pub struct Ghost {
+    /// What it is (a preset's label, or "snapshot").
+    pub label: String,
+    /// Its preset, when it is one (a manoeuvre then flies the paper's variant).
+    pub preset: Option<Preset>,
+    /// The vehicle as added (a manoeuvre may fly a variant of it).
+    base_vehicle: Vehicle,
+    pub flight: Flight,
+}
+
+impl std::ops::Deref for Ghost {
+    type Target = Flight;
+
+    fn deref(&self) -> &Flight {
+        &self.flight
+    }
+}
+
+/// The live simulation.
+pub struct LiveSim {
+    pub config: LiveConfig,
+    pub paused: bool,
+    /// 0.1 .. 4.
+    pub time_scale: f64,
+    /// The vehicle flown.
+    pub main: Flight,
+    accumulator_s: f64,
+    /// Simulated time dropped because frames came too slowly, s.
+    pub behind_s: f64,
+    manoeuvre: Option<Manoeuvre>,
+    pub last_peak: Option<PeakReport>,
+    /// A visible notice (divergence, refused input).
+    pub notice: Option<String>,
+    steps_total: u64,
+    /// The stabilising controller's gains (kept while it is off).
+    pub gains: Gains,
+    /// Whether the controller flies the vehicles (false: direct motor commands).
+    stabilised: bool,
+    /// The pilot's sticks (keyboard, gamepad, on-screen), read by the controller.
+    pub sticks: Sticks,
+    /// Configurations flown beside this one (compare mode).
+    pub ghosts: Vec<Ghost>,
+}
+
+impl LiveSim {
+    /// A preset, trimmed and hovering.
+    pub fn new(preset: Preset) -> Self {
+        let config = LiveConfig::preset(preset);
+        let mut s = Self::from_config(config).unwrap_or_else(|_| unreachable!("presets are valid"));
+        s.trim();
+        s.reset();
+        s
+    }
+
+    /// Starts from a configuration (checked).
+    pub fn from_config(config: LiveConfig) -> Result<Self, String> {
+        let vehicle = config.to_vehicle().map_err(|e| e.to_string())?;
+        let env = config.to_environment().map_err(|e| e.to_string())?;
+        let main = Flight::new(vehicle, env).map_err(|e| e.to_string())?;
+        let mut s = Self {
+            config,
+            paused: false,
+            time_scale: 1.0,
+            main,
+            accumulator_s: 0.0,
+            behind_s: 0.0,
+            manoeuvre: None,
+            last_peak: None,
+            notice: None,
+            steps_total: 0,
+            gains: Gains::default(),
+            stabilised: false,
+            sticks: Sticks::default(),
+            ghosts: Vec::new(),
+        };
+        s.reset();
+        Ok(s)
+    }
+
+    pub fn vehicle(&self) -> &Vehicle {
+        self.main.vehicle()
+    }
+
+    pub fn environment(&self) -> &Environment {
+        self.main.environment()
+    }
+
+    pub fn state(&self) -> &State {
+        self.main.state()
+    }
+
+    pub fn t_s(&self) -> f64 {
+        self.main.t_s()
+    }
+
+    pub fn steps_total(&self) -> u64 {
+        self.steps_total
+    }
+
+    /// Each motor's output at the current state.
+    pub fn motor_outputs(&self) -> &[MotorOutput] {
+        self.main.motor_outputs()
+    }
+
+    /// The plot history of the main vehicle.
+    pub fn history(&self) -> &std::collections::VecDeque<Sample> {
+        &self.main.history
+    }
+
+    /// The manoeuvre in progress, if any.
+    pub fn manoeuvre(&self) -> Option<Experiment> {
+        self.manoeuvre.as_ref().map(|m| m.experiment)
+    }
+
+    /// Back to rest at the origin; history and trail cleared (ghosts too).
+    pub fn reset(&mut self) {
+        let rpm = self.config.rpm_commands();
+        self.main.reset(&rpm);
+        for g in &mut self.ghosts {
+            let trim = g.flight.trim().map(<[f64]>::to_vec).unwrap_or_default();
+            g.flight.reset(&trim);
+        }
+        self.accumulator_s = 0.0;
+        self.manoeuvre = None;
+        self.notice = None;
+        self.refresh_outputs();
+    }
+
+    /// Sets the commands to the trim of the current vehicle (reports when none exists).
+    pub fn trim(&mut self) {
+        match self.main.trim() {
+            Ok(t) => {
+                let t = t.to_vec();
+                self.config.set_rpm_commands(&t);
+                self.notice = None;
+                self.refresh_outputs();
+            }
+            Err(e) => self.notice = Some(e.to_string()),
+        }
+    }
+
+    /// Replaces the configuration as a whole (a share link, a file, a saved
+    /// session) and flies it from rest. The time scale, the controller gains,
+    /// the flight mode (where the controller can fly the new geometry) and
+    /// the compared configurations stay. A refused one changes nothing.
+    pub fn open(&mut self, config: LiveConfig) -> Result<(), String> {
+        self.set_config(config)?;
+        self.reset();
+        Ok(())
+    }
+
+    /// Applies an edited configuration; the physics sees it from the next step.
+    /// A configuration the model refuses leaves the current one in place.
+    pub fn set_config(&mut self, config: LiveConfig) -> Result<(), String> {
+        let vehicle = config.to_vehicle().map_err(|e| e.to_string())?;
+        let env = config.to_environment().map_err(|e| e.to_string())?;
+        // Check both before changing either, so a refusal changes nothing.
+        crate::physics::Simulator::new(vehicle.clone(), env, DT_S).map_err(|e| e.to_string())?;
+        let was_stabilised = self.main.controller().is_some();
+        let mut lost = None;
+        if let Err(e) = self.main.set_environment(env) {
+            lost = Some(e);
+        }
+        if let Err(e) = self.main.set_vehicle(vehicle) {
+            lost = Some(e);
+        }
+        for g in &mut self.ghosts {
+            if let Err(e) = g.flight.set_environment(env) {
+                g.flight.stopped = Some(format!("the new environment: {e}"));
+            }
+        }
+        self.config = config;
+        if let (true, Some(e)) = (was_stabilised, lost) {
+            // The allocation follows the new geometry; one it cannot fly drops to direct commands.
+            self.set_stabilised(false)?;
+            self.notice = Some(format!("stabilised flight off: {e}"));
+        }
+        self.refresh_outputs();
+        Ok(())
+    }
+
+    /// Whether the stabilising controller flies the vehicle.
+    pub fn stabilised(&self) -> bool {
+        self.stabilised
+    }
+
+    /// The controller, when stabilised (for its status).
+    pub fn controller(&self) -> Option<&Controller> {
+        self.main.controller()
+    }
+
+    /// Turns the stabilising controller on or off. On, it takes over from the
+    /// motor sliders (and stops a manoeuvre replay); a geometry it cannot fly
+    /// is refused with the reason and direct commands stay. A ghost the
+    /// controller cannot fly keeps its trim commands and says so.
+    pub fn set_stabilised(&mut self, on: bool) -> Result<(), String> {
+        if !on {
+            if self.stabilised {
+                // Hand back to the sliders at the speeds the controller last used.
+                let rpm = self.main.motor_rpm().to_vec();
+                self.config.set_rpm_commands(&rpm);
+            }
+            self.stabilised = false;
+            self.main.set_controller(None).map_err(|e| e.to_string())?;
+            for g in &mut self.ghosts {
+                g.flight.set_controller(None).map_err(|e| e.to_string())?;
+            }
+            return Ok(());
+        }
+        self.main
+            .set_controller(Some(&self.gains))
+            .map_err(|e| e.to_string())?;
+        self.stabilised = true;
+        self.manoeuvre = None;
+        for g in &mut self.ghosts {
+            if let Err(e) = g.flight.set_controller(Some(&self.gains)) {
+                g.flight.stopped = Some(format!("cannot fly stabilised: {e}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Replaces the controller's gains (checked; the integrators are kept).
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), String> {
+        gains.validate("controller").map_err(|e| e.to_string())?;
+        self.gains = gains;
+        if let Err(e) = self.main.set_gains(&self.gains) {
+            self.stabilised = false;
+            self.main.set_controller(None).map_err(|e| e.to_string())?;
+            self.notice = Some(format!("stabilised flight off: {e}"));
+        }
+        for g in &mut self.ghosts {
+            if let Err(e) = g.flight.set_gains(&self.gains) {
+                g.flight.stopped = Some(format!("the new gains: {e}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Flies `vehicle` beside the main configuration (at most [`MAX_GHOSTS`]).
+    pub fn add_ghost(
+        &mut self,
+        label: &str,
+        preset: Option<Preset>,
+        vehicle: Vehicle,
+    ) -> Result<(), String> {
+        if self.ghosts.len() >= MAX_GHOSTS {
+            return Err(format!(
+                "at most {MAX_GHOSTS} configurations beside this one"
+            ));
+        }
+        let mut flight = Flight::new(vehicle.clone(), *self.environment())
+            .map_err(|e| format!("{label}: {e}"))?;
+        if let Err(e) = flight.trim() {
+            return Err(format!("{label}: {e}"));
+        }
+        if self.stabilised {
+            flight
+                .set_controller(Some(&self.gains))
+                .map_err(|e| format!("{label}: {e}"))?;
+        }
+        self.ghosts.push(Ghost {
+            label: label.to_owned(),
+            preset,
+            base_vehicle: vehicle,
+            flight,
+        });
+        self.reset();
+        Ok(())
+    }
+
+    /// Stops comparing with ghost `i`.
+    pub fn remove_ghost(&mut self, i: usize) {
+        if i < self.ghosts.len() {
+            self.ghosts.remove(i);
+        }
+    }
+
+    /// Re-evaluates the motors at the current state and commands (for display).
+    fn refresh_outputs(&mut self) {
+        self.fill_inputs(false);
+        self.main.refresh();
+    }
+
+    /// Replays one of the paper's manoeuvres from trim: rest at the origin,
+    /// the trim speeds, and the paper's input at its time (MODEL.md).
+    pub fn start_manoeuvre(&mut self, experiment: Experiment) {
+        let preset = self.config.preset;
+        if preset == Some(Preset::VTail) && experiment == Experiment::Yaw {
+            // The paper's V-tail yaw test flies 1.5 kg.
+            self.config.mass_kg = VTAIL_YAW_MASS_KG;
+            if let Err(e) = self.set_config(self.config.clone()) {
+                self.notice = Some(e);
+                return;
+            }
+        }
+        let trimmed = match self.main.trim() {
+            Ok(t) => t.to_vec(),
+            Err(e) => {
+                self.notice = Some(format!("cannot replay {}: {e}", experiment.key()));
+                return;
+            }
+        };
+        self.config.set_rpm_commands(&trimmed);
+        // The paper's manoeuvres are open loop.
+        if let Err(e) = self.set_stabilised(false) {
+            self.notice = Some(e);
+            return;
+        }
+        for g in &mut self.ghosts {
+            let mut v = g.base_vehicle.clone();
+            if g.preset == Some(Preset::VTail) && experiment == Experiment::Yaw {
+                v.mass_kg = VTAIL_YAW_MASS_KG;
+            }
+            if let Err(e) = g.flight.set_vehicle(v) {
+                g.flight.stopped = Some(format!("cannot replay {}: {e}", experiment.key()));
+            }
+        }
+        let sc = experiments::scenario(
+            Preset::Normal,
+            experiment,
+            &crate::formats::propeller_csv::apc_9x45mr(),
+        );
+        self.reset();
+        self.manoeuvre = Some(Manoeuvre {
+            experiment,
+            run: sc.run,
+            base_rpm: trimmed,
+            peak: 0.0,
+        });
+        self.last_peak = None;
+        self.paused = false;
+    }
+
+    /// The inputs of the next step of every flight: the manoeuvre on each
+    /// one's own trim; the same sticks under each one's controller; or the
+    /// main commands, and for a ghost their offsets from the main trim on
+    /// its own trim. `control` runs the controllers (once per step); without
+    /// it their last commands are kept (for display).
+    fn fill_inputs(&mut self, control: bool) {
+        let k = self.main.step_index();
+        let setpoint = self.sticks.setpoint(&self.gains);
+        let direct = self.config.rpm_commands();
+        match &self.manoeuvre {
+            Some(m) => self
+                .main
+                .set_inputs(|inputs| m.run.inputs_at(k, &m.base_rpm, inputs)),
+            None if self.stabilised => {
+                if control || self.main.commands().len() != direct.len() {
+                    self.main.control(&setpoint);
+                }
+            }
+            None => self.main.set_rpm(direct.iter().copied()),
+        }
+        if !control {
+            return;
+        }
+        let offsets: Vec<f64> = match self.main.trim() {
+            Ok(t) => direct.iter().zip(t).map(|(c, t)| c - t).collect(),
+            Err(_) => vec![],
+        };
+        for g in &mut self.ghosts {
+            let Ok(trim) = g.flight.trim().map(<[f64]>::to_vec) else {
+                continue;
+            };
+            match &self.manoeuvre {
+                Some(m) => g
+                    .flight
+                    .set_inputs(|inputs| m.run.inputs_at(k, &trim, inputs)),
+                None if self.stabilised && g.flight.control(&setpoint) => {}
+                None => g.flight.set_rpm(
+                    trim.iter()
+                        .enumerate()
+                        .map(|(i, t)| t + offsets.get(i).copied().unwrap_or(0.0)),
+                ),
+            }
+        }
+    }
+
+    /// One physics step. A diverging step is undone, the run paused and a
+    /// notice set; a diverging ghost stops with its message, the main run goes on.
+    pub fn step_once(&mut self) {
+        self.fill_inputs(true);
+        for g in &mut self.ghosts {
+            // A ghost that diverges keeps the reason in `stopped` (shown in
+            // its row and in getState()); the main run goes on.
+            let _: Result<(), ModelError> = g.flight.step();
+        }
+        if let Err(e) = self.main.step() {
+            self.main.stopped = None;
+            self.paused = true;
+            self.notice = Some(format!("{e}. Press Reset."));
+            return;
+        }
+        self.steps_total += 1;
+        if let Some(m) = &mut self.manoeuvre {
+            let t = self.main.t_s();
+            let t0 = m.experiment.input_start_s();
+            if t >= t0 && t <= t0 + PEAK_WINDOW_S + 1e-9 {
+                m.peak = m.peak.max(
+                    m.experiment
+                        .axis()
+                        .of(self.main.state().rate_body_rad_s)
+                        .abs(),
+                );
+            }
+            if t > t0 + PEAK_WINDOW_S && self.last_peak.is_none() {
+                self.last_peak = Some(PeakReport {
+                    experiment: m.experiment.key(),
+                    axis: m.experiment.axis(),
+                    peak_rate_rad_s: m.peak,
+                });
+            }
+        }
+    }
+
+    /// Advances by a frame's wall time: `time_scale * wall_dt` of simulated
+    /// time in whole steps. Returns the steps taken.
+    pub fn advance(&mut self, wall_dt_s: f64) -> u64 {
+        if self.paused || !wall_dt_s.is_finite() || wall_dt_s <= 0.0 {
+            return 0;
+        }
+        self.accumulator_s += wall_dt_s * self.time_scale;
+        if self.accumulator_s > MAX_CATCH_UP_S {
+            self.behind_s += self.accumulator_s - MAX_CATCH_UP_S;
+            self.accumulator_s = MAX_CATCH_UP_S;
+        }
+        // Whole steps in the accumulated time; the 1e-6 step tolerance keeps
+        // decimal frame times (0.1 s = 100 steps) from losing a step to rounding.
+        let due = (self.accumulator_s / DT_S + 1e-6).floor() as u64;
+        self.accumulator_s = (self.accumulator_s - due as f64 * DT_S).max(0.0);
+        let mut steps = 0;
+        while steps < due && !self.paused {
+            self.step_once();
+            steps += 1;
+        }
+        self.refresh_outputs();
+        steps
+    }
+}

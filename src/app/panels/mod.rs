@@ -1,0 +1,54 @@
+//! The side panel's sections and the plots, one file each. A panel that
+//! keeps state between frames is a struct with its own `ui`; one that only
+//! edits the live simulation is a function taking it.
+
+pub mod compare;
+pub mod effectiveness;
+pub mod flight;
+pub mod plots;
+pub mod px4;
+pub mod sweep;
+pub mod validation;
+pub mod vehicle;
+
+use egui::{Color32, RichText};
+
+/// The colour of errors and refusals.
+pub const RED: Color32 = Color32::from_rgb(230, 80, 60);
+
+use crate::app::live::LiveSim;
+use crate::app::view::camera::OrbitCamera;
+use crate::app::view::scene::SceneOptions;
+use crate::app::Action;
+
+/// What the 3D view shows.
+pub fn view_options_ui(ui: &mut egui::Ui, camera: &mut OrbitCamera, scene: &mut SceneOptions) {
+    ui.checkbox(&mut camera.follow, "follow the vehicle");
+    ui.checkbox(&mut scene.show_drag_torque, "drag-torque vectors");
+    ui.checkbox(&mut scene.show_axes, "body axes");
+    ui.checkbox(&mut scene.show_grid, "ground grid");
+    ui.checkbox(&mut scene.show_trail, "flight path");
+    ui.add(egui::Slider::new(&mut scene.thrust_scale_m_per_n, 0.01..=0.2).text("thrust arrow m/N"));
+}
+
+/// The share link and the scenario download (the PX4 panel follows it).
+pub fn share_ui(ui: &mut egui::Ui, live: &LiveSim, actions: &mut Vec<Action>) {
+    ui.label(
+        RichText::new(
+            "The page URL holds the configuration; drop a scenario .toml onto the window to open it.",
+        )
+        .small(),
+    );
+    if ui.button("Copy share link").clicked() {
+        actions.push(Action::CopyShareLink);
+    }
+    if ui.button("Download scenario .toml").clicked() {
+        actions.push(match live.scenario_toml() {
+            Ok(text) => Action::Download {
+                name: "tiltlab-scenario.toml".into(),
+                text,
+            },
+            Err(e) => Action::Notice(e),
+        });
+    }
+}

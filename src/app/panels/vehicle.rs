@@ -1,0 +1,250 @@
+//! The configuration panels: run controls, presets, the paper's manoeuvres,
+//! motor speeds, tilts and spins, the vehicle and the options beyond the paper.
+
+use egui::{Color32, RichText};
+
+use crate::app::live::LiveSim;
+use crate::physics::presets::Preset;
+use crate::physics::Spin;
+use crate::studies::experiments::Experiment;
+
+/// Title, run / pause / step / reset, time scale, time, and notices.
+pub fn run_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
+    ui.heading("Tiltlab");
+    ui.label(RichText::new("Tilted-motor quadcopter, live").weak());
+    ui.separator();
+
+    ui.horizontal(|ui| {
+        let label = if live.paused { "Run" } else { "Pause" };
+        if ui.button(label).clicked() {
+            live.paused = !live.paused;
+        }
+        if ui
+            .button("Step")
+            .on_hover_text("One 1 ms physics step")
+            .clicked()
+        {
+            live.paused = true;
+            live.step_once();
+        }
+        if ui.button("Reset").clicked() {
+            live.reset();
+        }
+    });
+    ui.add(
+        egui::Slider::new(&mut live.time_scale, 0.1..=4.0)
+            .logarithmic(true)
+            .text("time scale")
+            .suffix("x"),
+    );
+    ui.label(format!("t = {:.3} s", live.t_s()));
+    if live.behind_s > 0.0 {
+        ui.colored_label(
+            Color32::from_rgb(230, 160, 0),
+            format!("fell behind real time: {:.2} s dropped", live.behind_s),
+        );
+    }
+    if let Some(n) = &live.notice {
+        ui.colored_label(Color32::from_rgb(230, 80, 60), n);
+    }
+    ui.separator();
+}
+
+/// One click on a preset: its tilts and spins (mass, inertia and commands kept).
+pub fn preset_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
+    let mut config = live.config.clone();
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label("Preset");
+        for p in Preset::ALL {
+            if ui
+                .selectable_label(config.preset == Some(p), p.label())
+                .clicked()
+            {
+                config.apply_preset(p);
+                changed = true;
+            }
+        }
+        ui.label(
+            RichText::new(if config.preset.is_none() {
+                "custom"
+            } else {
+                ""
+            })
+            .italics(),
+        );
+    });
+    if changed {
+        if let Err(e) = live.set_config(config) {
+            live.notice = Some(e.to_string());
+        }
+    }
+}
+
+/// The paper's manoeuvres, replayed from trim, and the last peak rate.
+pub fn manoeuvres_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
+    ui.collapsing("Manoeuvres (paper, from trim)", |ui| {
+        ui.horizontal_wrapped(|ui| {
+            for e in [
+                Experiment::Yaw,
+                Experiment::Pitch,
+                Experiment::Roll,
+                Experiment::Disturbance,
+            ] {
+                if ui.button(e.key()).clicked() {
+                    live.start_manoeuvre(e);
+                }
+            }
+        });
+        if let Some(e) = live.manoeuvre() {
+            ui.label(format!(
+                "replaying {} (input at {} s)",
+                e.key(),
+                e.input_start_s()
+            ));
+        }
+        if let Some(p) = live.last_peak {
+            let axis = format!("{} ({})", p.axis.rate_symbol(), p.axis);
+            ui.label(
+                RichText::new(format!("peak |{axis}| = {:.4} rad/s", p.peak_rate_rad_s)).strong(),
+            );
+        }
+    });
+}
+
+/// Motor speeds, tilts and spins, the vehicle and its options.
+pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
+    let mut config = live.config.clone();
+    let mut changed = false;
+    let stabilised = live.stabilised();
+    ui.collapsing("Motor speeds", |ui| {
+        if stabilised {
+            ui.label(
+                RichText::new("The controller commands the motors now.")
+                    .small()
+                    .weak(),
+            );
+            ui.disable();
+        }
+        if ui.button("Trim (hover level and still)").clicked() {
+            live.trim();
+            config = live.config.clone();
+        }
+        changed |= ui
+            .add(egui::Slider::new(&mut config.base_rpm, 0.0..=12000.0).text("base rpm"))
+            .changed();
+        for (i, m) in config.motors.iter_mut().enumerate() {
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut m.delta_rpm, -3000.0..=3000.0)
+                        .text(format!("M{} Δrpm", i + 1)),
+                )
+                .changed();
+        }
+    });
+    egui::CollapsingHeader::new("Tilts and spins")
+        .default_open(true)
+        .show(ui, |ui| {
+            for (i, m) in config.motors.iter_mut().enumerate() {
+                ui.horizontal(|ui| {
+                    ui.label(format!("M{}", i + 1));
+                    let cw = m.spin == Spin::Cw;
+                    if ui
+                        .selectable_label(cw, m.spin.as_str())
+                        .on_hover_text("spin seen from above; click to reverse")
+                        .clicked()
+                    {
+                        m.spin = m.spin.reversed();
+                        changed = true;
+                    }
+                });
+                changed |= ui
+                    .add(
+                        egui::Slider::new(&mut m.tilt_deg[0], -45.0..=45.0)
+                            .text(format!("M{} βx°", i + 1)),
+                    )
+                    .changed();
+                changed |= ui
+                    .add(
+                        egui::Slider::new(&mut m.tilt_deg[1], -45.0..=45.0)
+                            .text(format!("M{} βy°", i + 1)),
+                    )
+                    .changed();
+            }
+        });
+    ui.collapsing("Vehicle", |ui| {
+        changed |= ui
+            .add(egui::Slider::new(&mut config.mass_kg, 0.2..=5.0).text("mass kg"))
+            .changed();
+        for (k, axis) in ["Ixx", "Iyy", "Izz"].iter().enumerate() {
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut config.inertia_kg_m2[k], 0.001..=0.1)
+                        .logarithmic(true)
+                        .text(format!("{axis} kg m²")),
+                )
+                .changed();
+        }
+        changed |= ui
+            .add(egui::Slider::new(&mut config.arm_m, 0.05..=0.5).text("arm m"))
+            .changed();
+        egui::CollapsingHeader::new("Options beyond the paper (off in the presets)")
+            .id_salt("options")
+            .show(ui, |ui| {
+                let o = &mut config.options;
+                let mut slider = |ui: &mut egui::Ui,
+                                  v: &mut f64,
+                                  r: std::ops::RangeInclusive<f64>,
+                                  text: &str,
+                                  hint: &str| {
+                    changed |= ui
+                        .add(egui::Slider::new(v, r).text(text))
+                        .on_hover_text(hint)
+                        .changed();
+                };
+                slider(
+                    ui,
+                    &mut o.model.motor_time_constant_s,
+                    0.0..=0.2,
+                    "motor lag τ s",
+                    "first-order lag: d(rpm)/dt = (command - rpm) / τ",
+                );
+                slider(
+                    ui,
+                    &mut o.model.drag_linear_n_per_m_s,
+                    0.0..=1.0,
+                    "body drag N/(m/s)",
+                    "F = -(k1 + k2 |v|) v on the body airspeed v",
+                );
+                slider(
+                    ui,
+                    &mut o.model.drag_quadratic_n_per_m2_s2,
+                    0.0..=0.2,
+                    "body drag N/(m/s)²",
+                    "F = -(k1 + k2 |v|) v on the body airspeed v",
+                );
+                slider(
+                    ui,
+                    &mut o.model.rotor_drag_n_per_m_s_per_rev_s,
+                    0.0..=0.005,
+                    "rotor drag N/(m/s)/(rev/s)",
+                    "each rotor: F = -c n v⊥ at its hub, v⊥ the airspeed across its axis",
+                );
+                for (k, axis) in ["north", "east", "down"].iter().enumerate() {
+                    slider(
+                        ui,
+                        &mut o.wind_nav_m_s[k],
+                        -10.0..=10.0,
+                        &format!("wind {axis} m/s"),
+                        "steady wind; J uses the airspeed, not the ground speed",
+                    );
+                }
+            });
+    });
+    if changed {
+        config.classify();
+        if let Err(e) = live.set_config(config) {
+            live.notice = Some(e.to_string());
+        }
+    }
+}

@@ -1,0 +1,115 @@
+//! The browser: the page URL, downloads, dropped files and gamepads.
+
+use wasm_bindgen::{JsCast, JsValue};
+
+use crate::app::DroppedFiles;
+use crate::physics::control::Sticks;
+
+/// A link to this page that opens `fragment`.
+pub fn page_link(fragment: &str) -> String {
+    match web_sys::window() {
+        Some(w) => {
+            let loc = w.location();
+            format!(
+                "{}{}#{fragment}",
+                loc.origin().unwrap_or_default(),
+                loc.pathname().unwrap_or_default()
+            )
+        }
+        None => format!("#{fragment}"),
+    }
+}
+
+/// The page URL's fragment without its `#`, as the browser holds it.
+pub fn read_fragment() -> Option<String> {
+    let h = web_sys::window()?.location().hash().ok()?;
+    Some(h.strip_prefix('#').unwrap_or(&h).to_owned())
+}
+
+/// Sets the page URL's fragment without a new history entry.
+pub fn write_fragment(fragment: &str) -> Result<(), String> {
+    let history = web_sys::window()
+        .ok_or("no window")?
+        .history()
+        .map_err(|e| format!("{e:?}"))?;
+    history
+        .replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{fragment}")))
+        .map_err(|e| format!("could not update the page URL: {e:?}"))
+}
+
+/// Offers `text` as a download named `name`.
+pub fn download(name: &str, text: &str) -> Result<String, String> {
+    let a = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.create_element("a").ok())
+        .and_then(|e| e.dyn_into::<web_sys::HtmlAnchorElement>().ok())
+        .ok_or("the page cannot offer a download")?;
+    let encoded: String = text
+        .bytes()
+        .map(|b| {
+            if b.is_ascii_alphanumeric() {
+                (b as char).to_string()
+            } else {
+                format!("%{b:02X}")
+            }
+        })
+        .collect();
+    a.set_href(&format!("data:text/plain;charset=utf-8,{encoded}"));
+    a.set_download(name);
+    a.click();
+    Ok(format!("downloaded {name}"))
+}
+
+/// Reads a dropped file's bytes (asynchronously) into `slot`, then wakes the app.
+pub fn read_dropped(
+    file: egui::DroppedFileHandle,
+    name: String,
+    slot: &DroppedFiles,
+    ctx: &egui::Context,
+) {
+    let slot = slot.clone();
+    let ctx = ctx.clone();
+    wasm_bindgen_futures::spawn_local(async move {
+        let bytes = file.bytes_async().await;
+        slot.lock().map(|mut v| v.push((name, bytes))).ok();
+        ctx.request_repaint();
+    });
+}
+
+/// The first connected gamepad's sticks (standard mapping, mode 2: left
+/// stick yaw and throttle, right stick roll and pitch; pushed forward is
+/// pitch down and throttle up), with a small dead zone.
+pub fn gamepad_sticks() -> Option<Sticks> {
+    use wasm_bindgen::JsValue;
+    // Read through Reflect, so that anything the browser (or a test) hands
+    // back is checked rather than trusted to be a Gamepad.
+    let get = |o: &JsValue, k: &str| js_sys::Reflect::get(o, &JsValue::from_str(k)).ok();
+    let pads = web_sys::window()?.navigator().get_gamepads().ok()?;
+    for pad in pads.iter() {
+        if !pad.is_object() || get(&pad, "connected").and_then(|c| c.as_bool()) != Some(true) {
+            continue;
+        }
+        let Some(axes) = get(&pad, "axes").filter(js_sys::Array::is_array) else {
+            continue;
+        };
+        let axes = js_sys::Array::from(&axes);
+        if axes.length() < 4 {
+            continue;
+        }
+        let a = |k: u32| {
+            let v = axes.get(k).as_f64().unwrap_or(0.0);
+            if v.is_finite() && v.abs() > 0.06 {
+                v.clamp(-1.0, 1.0)
+            } else {
+                0.0
+            }
+        };
+        return Some(Sticks {
+            yaw: a(0),
+            throttle: -a(1),
+            roll: a(2),
+            pitch: a(3),
+        });
+    }
+    None
+}

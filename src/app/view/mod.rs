@@ -1,0 +1,145 @@
+//! The 3D view: camera, scene geometry, the wgpu renderer and its shader.
+
+pub mod camera;
+pub mod render;
+pub mod scene;
+
+use std::sync::Arc;
+
+use egui::Color32;
+
+use crate::app::live::LiveSim;
+use camera::{render_from_nav, OrbitCamera};
+use render::SceneCallback;
+use scene::SceneOptions;
+
+/// Where ghost `i` is drawn beside the vehicle in side-by-side compare mode:
+/// alternately 1.4 m east and west, further out for each pair, m (NED).
+pub fn ghost_offset_nav_m(i: usize) -> glam::DVec3 {
+    let side = if i.is_multiple_of(2) { 1.0 } else { -1.0 };
+    glam::DVec3::new(0.0, side * 1.4 * (1 + i / 2) as f64, 0.0)
+}
+
+/// The frame's scene geometry (vehicle, ghosts, grid, trail), shared by the app and the tests.
+pub fn build_mesh(live: &LiveSim, opts: &SceneOptions) -> scene::Mesh {
+    let mut mesh = scene::Mesh::default();
+    let state = live.state();
+    scene::add_vehicle(
+        &mut mesh,
+        live.vehicle(),
+        state,
+        live.motor_outputs(),
+        opts,
+        false,
+    );
+    for (i, g) in live.ghosts.iter().enumerate() {
+        let mut s = *g.state();
+        if opts.ghosts_side_by_side {
+            s.position_nav_m += ghost_offset_nav_m(i);
+        }
+        scene::add_vehicle(&mut mesh, g.vehicle(), &s, g.motor_outputs(), opts, true);
+    }
+    if opts.show_grid {
+        let around = render_from_nav(state.position_nav_m);
+        scene::add_grid(
+            &mut mesh,
+            glam::Vec3::new(around.x, 0.0, around.z),
+            3.0,
+            0.25,
+        );
+    }
+    if opts.show_trail {
+        scene::add_trail(
+            &mut mesh,
+            live.main
+                .trail
+                .iter()
+                .copied()
+                .chain(std::iter::once(state.position_nav_m)),
+        );
+    }
+    mesh
+}
+
+/// The 3D view: orbit, pan and zoom with the pointer, the scene drawn by
+/// the wgpu paint callback, motor labels and the attitude readout on top.
+pub fn scene_ui(
+    ui: &mut egui::Ui,
+    live: &LiveSim,
+    camera: &mut OrbitCamera,
+    scene: &SceneOptions,
+    has_renderer: bool,
+) {
+    let rect = ui.available_rect_before_wrap();
+    let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+    let d = response.drag_delta();
+    if response.dragged_by(egui::PointerButton::Primary) && !ui.input(|i| i.modifiers.shift) {
+        camera.orbit(glam::Vec2::new(d.x, d.y));
+    } else if response.dragged() {
+        camera.pan(glam::Vec2::new(d.x, d.y), rect.height());
+    }
+    if response.hovered() {
+        let (zoom, scroll) = ui.input(|i| (i.zoom_delta(), i.smooth_scroll_delta.y));
+        camera.zoom(zoom * (scroll * 0.002).exp());
+        // Two fingers: pinch zooms (zoom_delta above), moving them together pans.
+        if let Some(touch) = ui.input(|i| i.multi_touch()) {
+            let t = touch.translation_delta;
+            camera.pan(glam::Vec2::new(t.x, t.y), rect.height());
+        }
+    }
+    if response.double_clicked() {
+        *camera = OrbitCamera {
+            follow: true,
+            ..OrbitCamera::default()
+        };
+    }
+    let state = *live.state();
+    if camera.follow {
+        camera.target = render_from_nav(state.position_nav_m).into();
+    }
+    let mesh = build_mesh(live, scene);
+    let size = glam::Vec2::new(rect.width(), rect.height());
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 0.0, Color32::from_rgb(24, 26, 32));
+    if has_renderer {
+        let view_proj = camera.view_proj(size.x / size.y);
+        let labels: Vec<_> = mesh.labels.clone();
+        painter.add(eframe::egui_wgpu::Callback::new_paint_callback(
+            rect,
+            SceneCallback {
+                mesh: Arc::new(mesh),
+                view_proj,
+            },
+        ));
+        for (p, text) in labels {
+            if let Some(px) = camera.project(p, size) {
+                painter.text(
+                    rect.min + egui::vec2(px.x, px.y),
+                    egui::Align2::CENTER_CENTER,
+                    text,
+                    egui::FontId::proportional(13.0),
+                    Color32::WHITE,
+                );
+            }
+        }
+    } else {
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            "no GPU renderer",
+            egui::FontId::proportional(16.0),
+            Color32::LIGHT_RED,
+        );
+    }
+    let e = state.euler_rad();
+    painter.text(
+        rect.left_top() + egui::vec2(8.0, 8.0),
+        egui::Align2::LEFT_TOP,
+        format!(
+            "roll {:+.3}  pitch {:+.3}  yaw {:+.3} rad   alt {:.2} m   drag: orbit · shift-drag: pan · wheel/pinch: zoom · double-click: reset view",
+            e.x, e.y, e.z, -state.position_nav_m.z
+        ),
+        egui::FontId::monospace(12.0),
+        Color32::from_gray(210),
+    );
+}
