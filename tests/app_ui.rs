@@ -122,7 +122,7 @@ fn stabilised_mode_flies_from_the_keyboard() {
     for _ in 0..10 {
         h.state_mut().live.advance(0.1);
     }
-    let roll = h.state().live.state().euler_rad().x;
+    let roll = h.state().live.state().euler_rad().roll;
     assert!(
         (roll - 15f64.to_radians()).abs() < 1f64.to_radians(),
         "{roll}"

@@ -62,10 +62,10 @@ fn every_preset_levels_itself_from_an_upset() {
         let (rec, _) = fly(&v, initial, Gains::default(), 4.0, |_| Setpoint::default());
         let last = rec.last().unwrap().state;
         let e = last.euler_rad();
-        assert!(e.x.abs() < 0.2f64.to_radians(), "{p:?} roll {e:?}");
-        assert!(e.y.abs() < 0.2f64.to_radians(), "{p:?} pitch {e:?}");
+        assert!(e.roll.abs() < 0.2f64.to_radians(), "{p:?} roll {e:?}");
+        assert!(e.pitch.abs() < 0.2f64.to_radians(), "{p:?} pitch {e:?}");
         // The heading held is the one at the start (0.5 rad), not zero.
-        assert!((e.z - 0.5).abs() < 0.5f64.to_radians(), "{p:?} yaw {e:?}");
+        assert!((e.yaw - 0.5).abs() < 0.5f64.to_radians(), "{p:?} yaw {e:?}");
         assert!(last.rate_body_rad_s.length() < 1e-2, "{p:?} {last:?}");
         // Height holds: the climb loop brings the vertical speed back to zero.
         assert!(last.velocity_nav_m_s.z.abs() < 0.02, "{p:?} {last:?}");
@@ -84,7 +84,7 @@ fn vtail_tracks_a_roll_setpoint_without_large_overshoot() {
         roll_rad: if t < 0.6 { target } else { 0.0 },
         ..Default::default()
     });
-    let roll: Vec<f64> = rec.iter().map(|r| r.state.euler_rad().x).collect();
+    let roll: Vec<f64> = rec.iter().map(|r| r.state.euler_rad().roll).collect();
     let peak = roll[..600].iter().copied().fold(f64::MIN, f64::max);
     // First-order attitude loop at 6 1/s over a faster rate loop: 95 % after
     // 0.5 s (1 - e^-3), and only a small overshoot.
@@ -100,7 +100,7 @@ fn vtail_tracks_a_roll_setpoint_without_large_overshoot() {
     // Pitch is not disturbed by the roll manoeuvre by more than a degree.
     let pitch_max = rec
         .iter()
-        .map(|r| r.state.euler_rad().y.abs())
+        .map(|r| r.state.euler_rad().pitch.abs())
         .fold(0.0, f64::max);
     assert!(pitch_max < 1f64.to_radians(), "pitch coupling {pitch_max}");
 }
@@ -123,7 +123,7 @@ fn yaw_rate_setpoint_is_tracked_by_vtail_and_normal() {
         );
         let e = last.euler_rad();
         assert!(
-            e.x.abs() < 1f64.to_radians() && e.y.abs() < 1f64.to_radians(),
+            e.roll.abs() < 1f64.to_radians() && e.pitch.abs() < 1f64.to_radians(),
             "{p:?} {e:?}"
         );
     }
@@ -203,7 +203,7 @@ fn attitude_wins_over_yaw_when_the_motors_saturate() {
         })
         .unwrap();
         if k == 599 {
-            roll_at_600ms = sim.state().euler_rad().x;
+            roll_at_600ms = sim.state().euler_rad().roll;
         }
     }
     assert!(
@@ -219,7 +219,7 @@ fn attitude_wins_over_yaw_when_the_motors_saturate() {
     );
     let s = sim.state();
     assert!(
-        (s.euler_rad().x - target).abs() < 1f64.to_radians(),
+        (s.euler_rad().roll - target).abs() < 1f64.to_radians(),
         "{s:?}"
     );
     assert!(
@@ -247,8 +247,8 @@ fn rate_mode_holds_the_attitude_when_the_sticks_are_released() {
         };
         sticks.setpoint(&g2)
     });
-    let at_release = rec[400].state.euler_rad().x;
-    let last = rec.last().unwrap().state.euler_rad().x;
+    let at_release = rec[400].state.euler_rad().roll;
+    let last = rec.last().unwrap().state.euler_rad().roll;
     // 110 deg/s for 0.2 s is about 22 deg; it stays near where it was left.
     assert!(at_release > 15f64.to_radians(), "{at_release}");
     assert!(
@@ -321,7 +321,7 @@ fn scenario_with_controller_holds_the_vtail_level_where_open_loop_diverges() {
     let (open, _) = sc.run_collect(100).unwrap();
     let open_lean = open
         .iter()
-        .map(|r| r.state.euler_rad().x.abs())
+        .map(|r| r.state.euler_rad().roll.abs())
         .fold(0.0, f64::max);
     assert!(open_lean > 0.5, "open loop lean {open_lean}");
     sc.controller = Some(Gains::default());
@@ -337,7 +337,13 @@ fn scenario_with_controller_holds_the_vtail_level_where_open_loop_diverges() {
     assert!(outcome.stopped.is_none());
     let lean = rec
         .iter()
-        .map(|r| r.state.euler_rad().x.abs().max(r.state.euler_rad().y.abs()))
+        .map(|r| {
+            r.state
+                .euler_rad()
+                .roll
+                .abs()
+                .max(r.state.euler_rad().pitch.abs())
+        })
         .fold(0.0, f64::max);
     assert!(lean < 0.5f64.to_radians(), "closed loop lean {lean}");
     // The 2 s climb at 1 m/s lifts it about 2 m (NED: z falls).
@@ -384,7 +390,7 @@ fn at_full_throttle_the_collective_gives_way_to_roll() {
             ..Default::default()
         })
         .unwrap();
-        peak_roll = peak_roll.max(sim.state().euler_rad().x);
+        peak_roll = peak_roll.max(sim.state().euler_rad().roll);
     }
     assert!(
         saturated_collective,

@@ -87,9 +87,13 @@ fn no_source_file_is_over_500_lines() {
     }
 }
 
-fn names_round_trip<T: Named + std::fmt::Debug + serde::Serialize + serde::de::DeserializeOwned>()
+fn names_round_trip<T>()
 where
-    T: std::str::FromStr<Err = tiltlab::physics::names::UnknownName>,
+    T: Named
+        + std::fmt::Debug
+        + serde::Serialize
+        + serde::de::DeserializeOwned
+        + std::str::FromStr<Err = tiltlab::physics::names::UnknownName>,
 {
     for &v in T::ALL {
         assert_eq!(v.key().parse::<T>().unwrap(), v);

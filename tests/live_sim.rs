@@ -204,7 +204,7 @@ fn stabilised_flight_follows_the_sticks_and_levels_when_they_are_released() {
         live.advance(0.1);
     }
     // Half roll stick asks for half the 30 deg tilt limit.
-    let roll = live.state().euler_rad().x;
+    let roll = live.state().euler_rad().roll;
     assert!(
         (roll - 15f64.to_radians()).abs() < 1f64.to_radians(),
         "{roll}"
@@ -216,7 +216,7 @@ fn stabilised_flight_follows_the_sticks_and_levels_when_they_are_released() {
     }
     let e = live.state().euler_rad();
     assert!(
-        e.x.abs() < 0.5f64.to_radians() && e.y.abs() < 0.5f64.to_radians(),
+        e.roll.abs() < 0.5f64.to_radians() && e.pitch.abs() < 0.5f64.to_radians(),
         "{e:?}"
     );
     let s = serde_json::to_value(live.live_state("test")).unwrap();

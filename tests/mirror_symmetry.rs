@@ -42,9 +42,9 @@ fn mirrored_vtail_gives_mirrored_roll_and_yaw() {
         let (wa, wb) = (x.state.rate_body_rad_s, y.state.rate_body_rad_s);
         let (pa, pb) = (x.state.position_nav_m, y.state.position_nav_m);
         for (p, q) in [
-            (ea.x, -eb.x),
-            (ea.y, eb.y),
-            (ea.z, -eb.z),
+            (ea.roll, -eb.roll),
+            (ea.pitch, eb.pitch),
+            (ea.yaw, -eb.yaw),
             (wa.x, -wb.x),
             (wa.y, wb.y),
             (wa.z, -wb.z),
@@ -54,7 +54,7 @@ fn mirrored_vtail_gives_mirrored_roll_and_yaw() {
         ] {
             assert!((p - q).abs() < 1e-9, "t = {}: {p} vs {q}", x.t_s);
         }
-        moved = moved.max(ea.x.abs()).max(ea.z.abs());
+        moved = moved.max(ea.roll.abs()).max(ea.yaw.abs());
     }
     assert!(
         moved > 0.05,

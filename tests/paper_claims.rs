@@ -95,11 +95,11 @@ fn vtail_roll_couples_into_yaw_while_the_normal_quad_does_not() {
     let n = records(Preset::Normal, Experiment::Roll);
     let yaw_v = v
         .iter()
-        .map(|r| r.state.euler_rad().z.abs())
+        .map(|r| r.state.euler_rad().yaw.abs())
         .fold(0.0, f64::max);
     let yaw_n = n
         .iter()
-        .map(|r| r.state.euler_rad().z.abs())
+        .map(|r| r.state.euler_rad().yaw.abs())
         .fold(0.0, f64::max);
     assert!(yaw_v > 0.05, "V-tail yaw after a roll input: {yaw_v} rad");
     assert!(yaw_n < 1e-9, "normal yaw after a roll input: {yaw_n} rad");
@@ -111,8 +111,8 @@ fn vtail_after_a_yaw_input_drifts_about_x_and_departs_in_pitch() {
     // roll the V-tail and unbalance its pitch; the normal quad does neither.
     let v = records(Preset::VTail, Experiment::Yaw);
     let e = at(&v, 2.0).state.euler_rad();
-    assert!(e.x.abs() > 0.1, "roll at 2 s: {}", e.x);
-    assert!(e.y.abs() > 0.05, "pitch at 2 s: {}", e.y);
+    assert!(e.roll.abs() > 0.1, "roll at 2 s: {}", e.roll);
+    assert!(e.pitch.abs() > 0.05, "pitch at 2 s: {}", e.pitch);
     // The rear motors' axial airspeed rises above the front ones' (Fig. 5).
     let m = &at(&v, 2.0).motors;
     assert!(
@@ -131,13 +131,13 @@ fn dihedral_pitch_returns_without_further_input() {
     let d = records(Preset::Dihedral, Experiment::Pitch);
     let (t_min, min) = d
         .iter()
-        .map(|r| (r.t_s, r.state.euler_rad().y))
+        .map(|r| (r.t_s, r.state.euler_rad().pitch))
         .fold((0.0, 0.0), |a, b| if b.1 < a.1 { b } else { a });
     assert!(min < -0.05, "{min}");
     let later = d
         .iter()
         .filter(|r| r.t_s > t_min)
-        .map(|r| r.state.euler_rad().y)
+        .map(|r| r.state.euler_rad().pitch)
         .fold(f64::MIN, f64::max);
     assert!(
         later > 0.0,
@@ -145,13 +145,13 @@ fn dihedral_pitch_returns_without_further_input() {
     );
     // The normal quad keeps its attitude: no restoring moment.
     let n = records(Preset::Normal, Experiment::Pitch);
-    assert!(at(&n, 3.0).state.euler_rad().y < -0.1);
+    assert!(at(&n, 3.0).state.euler_rad().pitch < -0.1);
 }
 
 #[test]
 fn dihedral_returns_after_a_roll_disturbance_and_the_swing_grows() {
     let d = records(Preset::Dihedral, Experiment::Disturbance);
-    let roll: Vec<f64> = d.iter().map(|r| r.state.euler_rad().x).collect();
+    let roll: Vec<f64> = d.iter().map(|r| r.state.euler_rad().roll).collect();
     let first_peak = roll[..2000].iter().copied().fold(f64::MIN, f64::max);
     let swing_back = roll.iter().copied().fold(f64::MAX, f64::min);
     assert!(first_peak > 0.03, "{first_peak}");
@@ -161,5 +161,5 @@ fn dihedral_returns_after_a_roll_disturbance_and_the_swing_grows() {
     );
     // The normal quad just keeps the roll it was given.
     let n = records(Preset::Normal, Experiment::Disturbance);
-    assert!(n.iter().all(|r| r.state.euler_rad().x >= -1e-12));
+    assert!(n.iter().all(|r| r.state.euler_rad().roll >= -1e-12));
 }

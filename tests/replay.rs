@@ -168,7 +168,7 @@ fn a_log_written_from_a_scenario_run_replays_to_zero() {
                 LogRow {
                     t_s: r.t_s,
                     commands: r.motors.iter().map(|m| m.rpm).collect(),
-                    measured_rad: [Some(e.x), Some(e.y), Some(e.z)],
+                    measured_rad: [Some(e.roll), Some(e.pitch), Some(e.yaw)],
                 }
             })
             .collect(),

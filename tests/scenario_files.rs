@@ -205,10 +205,10 @@ fn the_controlled_vtail_example_flies_its_setpoints() {
             .state
     };
     // Rolled to 15 deg at the end of its 1 s roll setpoint, level again by 3 s.
-    assert!((at(2.0).euler_rad().x - 15f64.to_radians()).abs() < 1f64.to_radians());
-    assert!(at(3.0).euler_rad().x.abs() < 0.5f64.to_radians());
+    assert!((at(2.0).euler_rad().roll - 15f64.to_radians()).abs() < 1f64.to_radians());
+    assert!(at(3.0).euler_rad().roll.abs() < 0.5f64.to_radians());
     // 45 deg/s for 2 s: a 90 deg turn (the heading runs ahead by at most 20 deg, then catches up).
-    let turn = (at(5.5).euler_rad().z - at(3.0).euler_rad().z).to_degrees();
+    let turn = (at(5.5).euler_rad().yaw - at(3.0).euler_rad().yaw).to_degrees();
     assert!((turn - 90.0).abs() < 3.0, "turn {turn}");
     // 1 m/s for 2 s: about 2 m up (NED z falls).
     let climb = at(5.5).position_nav_m.z - records.last().unwrap().state.position_nav_m.z;

@@ -20,18 +20,18 @@ fn normal_quad_yaw_input_gives_no_roll_or_pitch() {
         let records = run(&sc);
         let last = records.last().unwrap();
         assert!(
-            last.state.euler_rad().z.abs() > 0.1,
+            last.state.euler_rad().yaw.abs() > 0.1,
             "it must yaw: {}",
-            last.state.euler_rad().z
+            last.state.euler_rad().yaw
         );
         for r in &records {
             let e = r.state.euler_rad();
             assert!(
-                e.x.abs() < 1e-12 && e.y.abs() < 1e-12,
+                e.roll.abs() < 1e-12 && e.pitch.abs() < 1e-12,
                 "t = {}: roll {} pitch {}",
                 r.t_s,
-                e.x,
-                e.y
+                e.roll,
+                e.pitch
             );
         }
     }

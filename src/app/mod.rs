@@ -72,7 +72,7 @@ pub enum Action {
     /// say why `source` could not be read.
     OpenScenario {
         source: String,
-        scenario: Result<Scenario, String>,
+        scenario: Box<Result<Scenario, String>>,
     },
     /// Offer a file for download (browser) or write it (native).
     Download { name: String, text: String },
@@ -254,7 +254,7 @@ impl TiltlabApp {
     fn run_actions(&mut self, ctx: &egui::Context) {
         for action in std::mem::take(&mut self.actions) {
             match action {
-                Action::OpenScenario { source, scenario } => self.open_scenario(&source, scenario),
+                Action::OpenScenario { source, scenario } => self.open_scenario(&source, *scenario),
                 Action::Download { name, text } => {
                     self.live.notice = Some(platform::download(&name, &text).unwrap_or_else(|e| e));
                 }

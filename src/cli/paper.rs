@@ -13,6 +13,7 @@ use tiltlab::studies::experiments::{
 };
 
 use tiltlab::formats::run_csv;
+use tiltlab::physics::Axis;
 
 /// One finished run of the paper's set.
 pub struct PaperRun {
@@ -155,12 +156,14 @@ pub(super) const COLOURS: [RGBColor; 4] = [
 
 fn angle_series(records: &[StepRecord]) -> Vec<Series<'static>> {
     let names = ["roll phi", "pitch theta", "yaw psi"];
-    (0..3)
-        .map(|k| {
+    Axis::ALL
+        .into_iter()
+        .map(|a| {
             let pts = records
                 .iter()
-                .map(|r| (r.t_s, r.state.euler_rad()[k]))
+                .map(|r| (r.t_s, r.state.euler_rad()[a]))
                 .collect();
+            let k = a.index();
             (format!("{} (rad)", names[k]), pts, COLOURS[k])
         })
         .collect()

@@ -87,6 +87,13 @@ impl<T> PerAxis<T> {
     }
 }
 
+impl<T: Copy> PerAxis<T> {
+    /// `[roll, pitch, yaw]`.
+    pub fn to_array(self) -> [T; 3] {
+        [self.roll, self.pitch, self.yaw]
+    }
+}
+
 impl<T> Index<Axis> for PerAxis<T> {
     type Output = T;
 

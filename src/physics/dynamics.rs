@@ -4,6 +4,8 @@ use std::f64::consts::TAU;
 
 use glam::{DMat3, DQuat, DVec3};
 
+use crate::physics::axes::PerAxis;
+
 use crate::physics::propeller::{
     Coefficients, LinearSegment, PropellerKind, PropellerTable, RpmBracket,
 };
@@ -36,7 +38,7 @@ impl Default for State {
 
 impl State {
     /// Euler angles (roll phi, pitch theta, yaw psi), aerospace Z-Y-X, rad.
-    pub fn euler_rad(&self) -> DVec3 {
+    pub fn euler_rad(&self) -> PerAxis<f64> {
         euler_from_quat(self.nav_from_body)
     }
 
@@ -55,12 +57,12 @@ impl State {
 }
 
 /// Roll, pitch, yaw (Z-Y-X) of a body-to-navigation quaternion, rad.
-pub fn euler_from_quat(q: DQuat) -> DVec3 {
+pub fn euler_from_quat(q: DQuat) -> PerAxis<f64> {
     let (w, x, y, z) = (q.w, q.x, q.y, q.z);
     let roll = (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y));
     let pitch = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin();
     let yaw = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
-    DVec3::new(roll, pitch, yaw)
+    PerAxis { roll, pitch, yaw }
 }
 
 /// The body-to-navigation quaternion of Euler angles (roll, pitch, yaw), rad.

@@ -152,7 +152,7 @@ pub fn long_run(preset: Preset, duration_s: f64, controlled: bool) -> LongRun {
         }
         let s = sim.state();
         let e = s.euler_rad();
-        out.max_lean_rad = out.max_lean_rad.max(e.x.abs()).max(e.y.abs());
+        out.max_lean_rad = out.max_lean_rad.max(e.roll.abs()).max(e.pitch.abs());
         out.max_drift_m = out.max_drift_m.max(s.position_nav_m.length());
         out.steps += 1;
     }

@@ -261,7 +261,7 @@ pub fn replay(
     if first.measured_rad.iter().any(Option::is_some) {
         let e = euler_from_quat(initial.nav_from_body);
         let a = |k: usize, d: f64| first.measured_rad[k].unwrap_or(d);
-        initial.nav_from_body = quat_from_euler(a(0, e.x), a(1, e.y), a(2, e.z));
+        initial.nav_from_body = quat_from_euler(a(0, e.roll), a(1, e.pitch), a(2, e.yaw));
     }
     sim.reset(initial, &rpm_rows[0]);
     let mut out = Vec::with_capacity(log.rows.len());
@@ -284,7 +284,7 @@ pub fn replay(
         let e = sim.state().euler_rad();
         out.push(ReplayRow {
             t_s: row.t_s,
-            simulated_rad: [e.x, e.y, e.z],
+            simulated_rad: [e.roll, e.pitch, e.yaw],
             measured_rad: row.measured_rad,
             rpm: rpm_rows[row_i].clone(),
         });
@@ -412,7 +412,7 @@ pub fn example() -> Result<Example, ModelError> {
             rows.push(LogRow {
                 t_s: t,
                 commands: pwm.clone(),
-                measured_rad: [Some(e.x), Some(e.y), Some(e.z)],
+                measured_rad: [Some(e.roll), Some(e.pitch), Some(e.yaw)],
             });
             // What the model makes of the logged PWM, times the truth's factors.
             inputs.rpm = pwm

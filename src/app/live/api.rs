@@ -94,9 +94,9 @@ impl LiveSim {
         let out = self.motor_outputs();
         LiveState {
             t: self.t_s(),
-            roll: e.x,
-            pitch: e.y,
-            yaw: e.z,
+            roll: e.roll,
+            pitch: e.pitch,
+            yaw: e.yaw,
             p: s.rate_body_rad_s.x,
             q: s.rate_body_rad_s.y,
             r: s.rate_body_rad_s.z,
@@ -139,9 +139,9 @@ impl LiveSim {
                     let e = g.state().euler_rad();
                     GhostState {
                         label: g.label.clone(),
-                        roll: e.x,
-                        pitch: e.y,
-                        yaw: e.z,
+                        roll: e.roll,
+                        pitch: e.pitch,
+                        yaw: e.yaw,
                         r: g.state().rate_body_rad_s.z,
                         stopped: g.stopped.clone(),
                     }

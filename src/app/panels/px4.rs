@@ -49,7 +49,9 @@ impl Px4Panel {
         if ui.button("Import pasted PX4 parameters").clicked() {
             actions.push(Action::OpenScenario {
                 source: "PX4 parameters".into(),
-                scenario: px4::scenario_from_params(&self.paste).map_err(|e| e.to_string()),
+                scenario: Box::new(
+                    px4::scenario_from_params(&self.paste).map_err(|e| e.to_string()),
+                ),
             });
         }
     }

@@ -137,7 +137,7 @@ pub fn scene_ui(
         egui::Align2::LEFT_TOP,
         format!(
             "roll {:+.3}  pitch {:+.3}  yaw {:+.3} rad   alt {:.2} m   drag: orbit · shift-drag: pan · wheel/pinch: zoom · double-click: reset view",
-            e.x, e.y, e.z, -state.position_nav_m.z
+            e.roll, e.pitch, e.yaw, -state.position_nav_m.z
         ),
         egui::FontId::monospace(12.0),
         Color32::from_gray(210),

@@ -381,7 +381,11 @@ impl ScenarioFile {
         let initial = (*init != State::default()).then(|| InitialFile {
             position_nav_m: init.position_nav_m.to_array(),
             velocity_nav_m_s: init.velocity_nav_m_s.to_array(),
-            euler_deg: [eul.x.to_degrees(), eul.y.to_degrees(), eul.z.to_degrees()],
+            euler_deg: [
+                eul.roll.to_degrees(),
+                eul.pitch.to_degrees(),
+                eul.yaw.to_degrees(),
+            ],
             rate_body_rad_s: init.rate_body_rad_s.to_array(),
         });
         ScenarioFile {

@@ -180,7 +180,7 @@ impl Controller {
     pub fn reset(&mut self, state: &State) {
         self.rate_integral = DVec3::ZERO;
         self.climb_integral = 0.0;
-        self.heading_rad = euler_from_quat(state.nav_from_body).z;
+        self.heading_rad = euler_from_quat(state.nav_from_body).yaw;
         self.last_rate = None;
     }
 
@@ -219,7 +219,7 @@ impl Controller {
                 // MAX_HEADING_LEAD_RAD: a yaw the motors cannot follow then
                 // never grows into a large error that would mix into roll
                 // and pitch through the quaternion error.
-                let yaw = euler_from_quat(q).z;
+                let yaw = euler_from_quat(q).yaw;
                 let lead = wrap_pi(self.heading_rad + yaw_rate_sp * dt_s - yaw)
                     .clamp(-MAX_HEADING_LEAD_RAD, MAX_HEADING_LEAD_RAD);
                 self.heading_rad = wrap_pi(yaw + lead);
@@ -243,7 +243,7 @@ impl Controller {
                 DVec3::from_array(g.attitude_p_per_s) * e + DVec3::new(0.0, 0.0, yaw_rate_sp)
             }
             Mode::Rate => {
-                self.heading_rad = euler_from_quat(q).z;
+                self.heading_rad = euler_from_quat(q).yaw;
                 DVec3::new(
                     clean(sp.roll_rate_rad_s),
                     clean(sp.pitch_rate_rad_s),
@@ -272,7 +272,7 @@ impl Controller {
         let e_c = climb_sp - climb;
         let a_up = g.climb_p_per_s * e_c + g.climb_i_per_s2 * self.climb_integral;
         let eul = euler_from_quat(q);
-        let tilt_factor = (eul.x.cos() * eul.y.cos()).max(0.5);
+        let tilt_factor = (eul.roll.cos() * eul.pitch.cos()).max(0.5);
         let weight_n = self.mass_kg * self.gravity_m_s2;
         let collective_n = (self.mass_kg * (self.gravity_m_s2 + a_up) / tilt_factor).max(0.0);
 
