@@ -420,6 +420,7 @@ impl eframe::App for TiltlabApp {
                 self.has_renderer,
             )
         });
+        panels::vehicle::result_card(ui.ctx(), &mut self.live);
         self.run_actions(ui.ctx());
         if !self.live.paused {
             ui.ctx().request_repaint();

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::app::config::ConfigPatch;
-use crate::app::live::{LiveSim, DT_S, MAX_GHOSTS};
+use crate::app::live::{LiveSim, ManoeuvreResult, DT_S, MAX_GHOSTS};
 use crate::physics::control::Sticks;
 use crate::physics::run::{BaseRpm, RunSpec, Scenario};
 use crate::physics::State;
@@ -16,6 +16,15 @@ pub struct PeakReport {
     pub experiment: &'static str,
     /// The body axis: `roll` (rate p), `pitch` (q) or `yaw` (r).
     pub axis: Axis,
+    pub peak_rate_rad_s: f64,
+}
+
+/// `getState().manoeuvre`: the manoeuvre flown, whether its watch window is
+/// over, and its peak rate so far.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ManoeuvreState {
+    pub name: &'static str,
+    pub done: bool,
     pub peak_rate_rad_s: f64,
 }
 
@@ -76,10 +85,17 @@ pub struct LiveState {
     pub steps: u64,
     /// The graphics backend (`gl`, `browserwebgpu`, `vulkan`, ...).
     pub backend: String,
-    /// The manoeuvre being replayed (`yaw`, ...), if any.
-    pub manoeuvre: Option<&'static str>,
+    /// The manoeuvre being replayed or held when done, if any.
+    pub manoeuvre: Option<ManoeuvreState>,
     pub last_peak: Option<PeakReport>,
+    /// The last finished manoeuvre's result card.
+    pub result: Option<ManoeuvreResult>,
+    /// Why free flight was paused (tumbled, flown off), if it was.
+    pub runaway: Option<String>,
+    /// A refusal or failure, said.
     pub notice: Option<String>,
+    /// What the app did on its own, said (a preset trimmed, what a manoeuvre set).
+    pub info: Option<String>,
     pub stabilised: bool,
     /// `[roll, pitch, yaw, throttle]`, each in -1..=1.
     pub sticks: [f64; 4],
@@ -122,9 +138,16 @@ impl LiveSim {
             behind_s: self.behind_s,
             steps: self.steps_total(),
             backend: backend.to_owned(),
-            manoeuvre: self.manoeuvre().map(|e| e.key()),
+            manoeuvre: self.manoeuvre().map(|m| ManoeuvreState {
+                name: m.experiment.key(),
+                done: m.done,
+                peak_rate_rad_s: m.peak_rate_rad_s,
+            }),
             last_peak: self.last_peak,
+            result: self.result.clone(),
+            runaway: self.runaway.clone(),
             notice: self.notice.clone(),
+            info: self.info.clone(),
             stabilised: self.stabilised(),
             sticks: [
                 self.sticks.roll,

@@ -5,16 +5,16 @@
 
 pub mod api;
 pub mod flight;
+mod manoeuvre;
 
 use crate::app::config::LiveConfig;
 use crate::physics::control::{Controller, Gains, Sticks};
-use crate::physics::presets::{Preset, VTAIL_YAW_MASS_KG};
-use crate::physics::run::RunSpec;
+use crate::physics::presets::Preset;
 use crate::physics::{Environment, ModelError, MotorOutput, State, Vehicle};
-use crate::studies::experiments::{self, Experiment, PEAK_WINDOW_S};
 
 pub use api::PeakReport;
 pub use flight::{Flight, Sample, DT_S, HISTORY_S, SAMPLE_EVERY_STEPS};
+pub use manoeuvre::{Manoeuvre, ManoeuvreResult, MAX_DISTANCE_M, WATCH_AFTER_INPUT_S};
 
 /// Most simulated time one frame may catch up on; beyond it the lag is
 /// dropped and counted in [`LiveSim::behind_s`] (shown in the app).
@@ -22,15 +22,6 @@ pub const MAX_CATCH_UP_S: f64 = 0.25;
 
 /// The most configurations compared beside the main one.
 pub const MAX_GHOSTS: usize = 2;
-
-/// A manoeuvre being replayed.
-#[derive(Clone, Debug)]
-struct Manoeuvre {
-    experiment: Experiment,
-    run: RunSpec,
-    base_rpm: Vec<f64>,
-    peak: f64,
-}
 
 /// A configuration flown beside the main one from the same inputs (compare mode).
 pub struct Ghost {
@@ -64,8 +55,14 @@ pub struct LiveSim {
     pub behind_s: f64,
     manoeuvre: Option<Manoeuvre>,
     pub last_peak: Option<PeakReport>,
+    /// The last finished manoeuvre's result card.
+    pub result: Option<ManoeuvreResult>,
+    /// Why free flight was paused (tumbled, or too far away); "back to trim" clears it.
+    pub runaway: Option<String>,
     /// A visible notice (divergence, refused input).
     pub notice: Option<String>,
+    /// What the app just did on its own, said (a preset trimmed, what a manoeuvre set).
+    pub info: Option<String>,
     steps_total: u64,
     /// The stabilising controller's gains (kept while it is off).
     pub gains: Gains,
@@ -101,7 +98,10 @@ impl LiveSim {
             behind_s: 0.0,
             manoeuvre: None,
             last_peak: None,
+            result: None,
+            runaway: None,
             notice: None,
+            info: None,
             steps_total: 0,
             gains: Gains::default(),
             stabilised: false,
@@ -142,13 +142,18 @@ impl LiveSim {
         &self.main.history
     }
 
-    /// The manoeuvre in progress, if any.
-    pub fn manoeuvre(&self) -> Option<Experiment> {
-        self.manoeuvre.as_ref().map(|m| m.experiment)
+    /// The manoeuvre in progress (or finished and held), if any.
+    pub fn manoeuvre(&self) -> Option<&Manoeuvre> {
+        self.manoeuvre.as_ref()
     }
 
     /// Back to rest at the origin; history and trail cleared (ghosts too).
+    /// A manoeuvre in progress ends and gives back the configuration it changed.
     pub fn reset(&mut self) {
+        if let Some(m) = self.manoeuvre.take() {
+            self.restore_after(m);
+        }
+        self.runaway = None;
         let rpm = self.config.rpm_commands();
         self.main.reset(&rpm);
         for g in &mut self.ghosts {
@@ -229,6 +234,11 @@ impl LiveSim {
     /// is refused with the reason and direct commands stay. A ghost the
     /// controller cannot fly keeps its trim commands and says so.
     pub fn set_stabilised(&mut self, on: bool) -> Result<(), String> {
+        if on {
+            if let Some(m) = self.manoeuvre.take() {
+                self.restore_after(m);
+            }
+        }
         if !on {
             if self.stabilised {
                 // Hand back to the sliders at the speeds the controller last used.
@@ -246,7 +256,6 @@ impl LiveSim {
             .set_controller(Some(&self.gains))
             .map_err(|e| e.to_string())?;
         self.stabilised = true;
-        self.manoeuvre = None;
         for g in &mut self.ghosts {
             if let Err(e) = g.flight.set_controller(Some(&self.gains)) {
                 g.flight.stopped = Some(format!("cannot fly stabilised: {e}"));
@@ -317,56 +326,6 @@ impl LiveSim {
         self.main.refresh();
     }
 
-    /// Replays one of the paper's manoeuvres from trim: rest at the origin,
-    /// the trim speeds, and the paper's input at its time (MODEL.md).
-    pub fn start_manoeuvre(&mut self, experiment: Experiment) {
-        let preset = self.config.preset;
-        if preset == Some(Preset::VTail) && experiment == Experiment::Yaw {
-            // The paper's V-tail yaw test flies 1.5 kg.
-            self.config.mass_kg = VTAIL_YAW_MASS_KG;
-            if let Err(e) = self.set_config(self.config.clone()) {
-                self.notice = Some(e);
-                return;
-            }
-        }
-        let trimmed = match self.main.trim() {
-            Ok(t) => t.to_vec(),
-            Err(e) => {
-                self.notice = Some(format!("cannot replay {}: {e}", experiment.key()));
-                return;
-            }
-        };
-        self.config.set_rpm_commands(&trimmed);
-        // The paper's manoeuvres are open loop.
-        if let Err(e) = self.set_stabilised(false) {
-            self.notice = Some(e);
-            return;
-        }
-        for g in &mut self.ghosts {
-            let mut v = g.base_vehicle.clone();
-            if g.preset == Some(Preset::VTail) && experiment == Experiment::Yaw {
-                v.mass_kg = VTAIL_YAW_MASS_KG;
-            }
-            if let Err(e) = g.flight.set_vehicle(v) {
-                g.flight.stopped = Some(format!("cannot replay {}: {e}", experiment.key()));
-            }
-        }
-        let sc = experiments::scenario(
-            Preset::Normal,
-            experiment,
-            &crate::formats::propeller_csv::apc_9x45mr(),
-        );
-        self.reset();
-        self.manoeuvre = Some(Manoeuvre {
-            experiment,
-            run: sc.run,
-            base_rpm: trimmed,
-            peak: 0.0,
-        });
-        self.last_peak = None;
-        self.paused = false;
-    }
-
     /// The inputs of the next step of every flight: the manoeuvre on each
     /// one's own trim; the same sticks under each one's controller; or the
     /// main commands, and for a ghost their offsets from the main trim on
@@ -428,25 +387,7 @@ impl LiveSim {
             return;
         }
         self.steps_total += 1;
-        if let Some(m) = &mut self.manoeuvre {
-            let t = self.main.t_s();
-            let t0 = m.experiment.input_start_s();
-            if t >= t0 && t <= t0 + PEAK_WINDOW_S + 1e-9 {
-                m.peak = m.peak.max(
-                    m.experiment
-                        .axis()
-                        .of(self.main.state().rate_body_rad_s)
-                        .abs(),
-                );
-            }
-            if t > t0 + PEAK_WINDOW_S && self.last_peak.is_none() {
-                self.last_peak = Some(PeakReport {
-                    experiment: m.experiment.key(),
-                    axis: m.experiment.axis(),
-                    peak_rate_rad_s: m.peak,
-                });
-            }
-        }
+        self.after_step();
     }
 
     /// Advances by a frame's wall time: `time_scale * wall_dt` of simulated

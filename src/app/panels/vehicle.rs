@@ -3,7 +3,11 @@
 
 use egui::{Color32, RichText};
 
-use crate::app::live::LiveSim;
+use crate::app::live::{LiveSim, WATCH_AFTER_INPUT_S};
+use crate::app::panels::RED;
+
+/// The colour of what the app says it did.
+const INFO: Color32 = Color32::from_rgb(120, 200, 140);
 use crate::physics::presets::Preset;
 use crate::physics::Spin;
 use crate::studies::experiments::Experiment;
@@ -27,8 +31,12 @@ pub fn run_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             live.paused = true;
             live.step_once();
         }
-        if ui.button("Reset").clicked() {
-            live.reset();
+        if ui
+            .button("Reset to trim")
+            .on_hover_text("back to rest at the origin, every motor at its trim speed")
+            .clicked()
+        {
+            live.back_to_trim();
         }
     });
     ui.add(
@@ -45,7 +53,16 @@ pub fn run_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
         );
     }
     if let Some(n) = &live.notice {
-        ui.colored_label(Color32::from_rgb(230, 80, 60), n);
+        ui.colored_label(RED, n);
+    }
+    if let Some(n) = &live.info {
+        ui.label(RichText::new(n).color(INFO));
+    }
+    if let Some(why) = live.runaway.clone() {
+        ui.colored_label(RED, format!("Paused: {why}."));
+        if ui.button("Back to trim").clicked() {
+            live.back_to_trim();
+        }
     }
     ui.separator();
 }
@@ -75,8 +92,22 @@ pub fn preset_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
         );
     });
     if changed {
-        if let Err(e) = live.set_config(config) {
-            live.notice = Some(e.to_string());
+        let label = config.preset.map_or("custom", Preset::label);
+        match live.set_config(config) {
+            Ok(()) => {
+                live.back_to_trim();
+                live.info = Some(match live.main.trim() {
+                    Ok(t) => format!(
+                        "{label}: trimmed to {} rpm (hover, level and still)",
+                        t.iter()
+                            .map(|r| format!("{r:.0}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                    Err(e) => format!("{label}: no trim ({e})"),
+                });
+            }
+            Err(e) => live.notice = Some(e.to_string()),
         }
     }
 }
@@ -84,24 +115,31 @@ pub fn preset_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
 /// The paper's manoeuvres, replayed from trim, and the last peak rate.
 pub fn manoeuvres_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     ui.collapsing("Manoeuvres (paper, from trim)", |ui| {
+        ui.label(
+            RichText::new(format!(
+                "Each flies from trim and stops {WATCH_AFTER_INPUT_S} s after its input; \
+                 what it sets is given back afterwards."
+            ))
+            .small(),
+        );
         ui.horizontal_wrapped(|ui| {
-            for e in [
-                Experiment::Yaw,
-                Experiment::Pitch,
-                Experiment::Roll,
-                Experiment::Disturbance,
-            ] {
+            for e in Experiment::MANOEUVRES {
                 if ui.button(e.key()).clicked() {
                     live.start_manoeuvre(e);
                 }
             }
         });
-        if let Some(e) = live.manoeuvre() {
-            ui.label(format!(
-                "replaying {} (input at {} s)",
-                e.key(),
-                e.input_start_s()
-            ));
+        if let Some(m) = live.manoeuvre() {
+            let e = m.experiment;
+            ui.label(if m.done {
+                format!("{e}: done at t = {:.2} s, held", m.end_s())
+            } else {
+                format!(
+                    "replaying {e} (input at {} s, until {:.2} s)",
+                    e.input_start_s(),
+                    m.end_s()
+                )
+            });
         }
         if let Some(p) = live.last_peak {
             let axis = format!("{} ({})", p.axis.rate_symbol(), p.axis);
@@ -130,16 +168,57 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             live.trim();
             config = live.config.clone();
         }
-        changed |= ui
-            .add(egui::Slider::new(&mut config.base_rpm, 0.0..=12000.0).text("base rpm"))
-            .changed();
-        for (i, m) in config.motors.iter_mut().enumerate() {
-            changed |= ui
-                .add(
-                    egui::Slider::new(&mut m.delta_rpm, -3000.0..=3000.0)
-                        .text(format!("M{} Δrpm", i + 1)),
-                )
-                .changed();
+        match live.main.trim() {
+            Ok(trim) => {
+                // Offsets from the trim speeds: 0 is hover, level and still.
+                let trim = trim.to_vec();
+                let commands = config.rpm_commands();
+                let mut offsets: Vec<f64> =
+                    commands.iter().zip(&trim).map(|(c, t)| c - t).collect();
+                let mut all = offsets.iter().sum::<f64>() / offsets.len().max(1) as f64;
+                let all_before = all;
+                let mut moved = ui
+                    .add(
+                        egui::Slider::new(&mut all, -3000.0..=3000.0)
+                            .text("all motors Δrpm from trim"),
+                    )
+                    .changed();
+                if moved {
+                    offsets.iter_mut().for_each(|o| *o += all - all_before);
+                }
+                for (i, o) in offsets.iter_mut().enumerate() {
+                    moved |= ui
+                        .add(egui::Slider::new(o, -3000.0..=3000.0).text(format!(
+                            "M{} Δrpm from trim ({:.0})",
+                            i + 1,
+                            trim[i]
+                        )))
+                        .changed();
+                }
+                if moved {
+                    let rpm: Vec<f64> = trim
+                        .iter()
+                        .zip(&offsets)
+                        .map(|(t, o)| (t + o).max(0.0))
+                        .collect();
+                    config.set_rpm_commands(&rpm);
+                    changed = true;
+                }
+            }
+            Err(e) => {
+                ui.colored_label(RED, format!("no trim ({e}): speeds from the base"));
+                changed |= ui
+                    .add(egui::Slider::new(&mut config.base_rpm, 0.0..=12000.0).text("base rpm"))
+                    .changed();
+                for (i, m) in config.motors.iter_mut().enumerate() {
+                    changed |= ui
+                        .add(
+                            egui::Slider::new(&mut m.delta_rpm, -3000.0..=3000.0)
+                                .text(format!("M{} Δrpm", i + 1)),
+                        )
+                        .changed();
+                }
+            }
         }
     });
     egui::CollapsingHeader::new("Tilts and spins")
@@ -246,5 +325,65 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
         if let Err(e) = live.set_config(config) {
             live.notice = Some(e.to_string());
         }
+    }
+}
+
+/// The result card of a finished manoeuvre, over the 3D view: the peak
+/// rate, the same manoeuvre on each preset from its own trim, the ratio to
+/// the normal quad, and what to do next.
+pub fn result_card(ctx: &egui::Context, live: &mut LiveSim) {
+    let Some(r) = live.result.clone() else {
+        return;
+    };
+    let mut open = true;
+    egui::Window::new("Manoeuvre result")
+        .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-12.0, 12.0))
+        .collapsible(false)
+        .resizable(false)
+        .open(&mut open)
+        .show(ctx, |ui| {
+            let axis = format!("{} ({})", r.axis.rate_symbol(), r.axis);
+            let ratio = r
+                .ratio_to_normal()
+                .map_or(String::new(), |x| format!(", {x:.1}x normal"));
+            ui.label(
+                RichText::new(format!(
+                    "{} {}: peak |{axis}| {:.3} rad/s{ratio}",
+                    r.flown, r.experiment, r.peak_rate_rad_s
+                ))
+                .strong(),
+            );
+            ui.label(
+                RichText::new(
+                    "The same manoeuvre on each preset, from its own trim (the paper's comparison):",
+                )
+                .small(),
+            );
+            egui::Grid::new("result-presets").show(ui, |ui| {
+                for (p, peak) in &r.presets {
+                    ui.label(p.label());
+                    match peak {
+                        Ok(x) => ui.label(format!("{x:.3} rad/s")),
+                        Err(e) => ui.colored_label(RED, e),
+                    };
+                    ui.end_row();
+                }
+            });
+            ui.horizontal(|ui| {
+                if ui.button("Fly it again").clicked() {
+                    live.start_manoeuvre(r.experiment);
+                }
+                if ui
+                    .button("Keep flying")
+                    .on_hover_text("your configuration comes back and the flight goes on")
+                    .clicked()
+                {
+                    live.keep_flying();
+                    live.result = None;
+                }
+            });
+        });
+    if !open {
+        live.result = None;
     }
 }
