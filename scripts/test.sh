@@ -19,7 +19,11 @@ cargo test --no-default-features --tests
 stamp "web build (cargo xtask web)"
 cargo xtask web
 
-stamp "browser tests (headless Chromium)"
-node --test --test-reporter=spec tests/browser/
+# The app and the control walker, once per wgpu backend: WebGL2 (Chromium's
+# default here) and WebGPU (SwiftShader Vulkan; flags in tests/browser/harness.mjs).
+for backend in webgl2 webgpu; do
+  stamp "browser tests (headless Chromium, $backend)"
+  TILTLAB_BACKEND=$backend node --test --test-concurrency=1 --test-reporter=spec tests/browser/
+done
 
 stamp "all tests passed"

@@ -18,6 +18,9 @@ pub mod app;
 mod web;
 
 #[cfg(all(feature = "viewer", target_arch = "wasm32"))]
+mod web_controls;
+
+#[cfg(all(feature = "viewer", target_arch = "wasm32"))]
 pub use web::WebHandle;
 
 #[cfg(feature = "viewer")]

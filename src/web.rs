@@ -9,6 +9,8 @@ use crate::app::{AppOptions, TiltlabApp};
 #[wasm_bindgen]
 pub struct WebHandle {
     runner: eframe::WebRunner,
+    /// `controls()`: the last frame's controls (for the browser tests).
+    controls: crate::web_controls::Controls,
 }
 
 impl WebHandle {
@@ -28,6 +30,7 @@ impl WebHandle {
         eframe::WebLogger::init(log::LevelFilter::Warn).ok();
         Self {
             runner: eframe::WebRunner::new(),
+            controls: crate::web_controls::Controls::new(),
         }
     }
 
@@ -38,11 +41,15 @@ impl WebHandle {
             depth_buffer: 32,
             ..Default::default()
         };
+        let controls = self.controls.clone();
         self.runner
             .start(
                 canvas,
                 options,
-                Box::new(|cc| Ok(Box::new(TiltlabApp::new(cc, AppOptions::default())))),
+                Box::new(move |cc| {
+                    controls.install(&cc.egui_ctx);
+                    Ok(Box::new(TiltlabApp::new(cc, AppOptions::default())))
+                }),
             )
             .await
     }
@@ -104,6 +111,24 @@ impl WebHandle {
     pub fn scenario_toml(&self) -> Result<String, JsValue> {
         let app = self.app()?;
         app.live.scenario_toml().map_err(|e| JsValue::from_str(&e))
+    }
+
+    /// `window.tiltlab.controls()` as a JSON string: every control of the
+    /// last frame (role, label, section path, rect in CSS pixels of the
+    /// canvas, state). The first call switches egui's AccessKit tree on, so
+    /// the list is empty until the next frame; each call asks for a frame.
+    #[wasm_bindgen]
+    pub fn controls(&self) -> Result<String, JsValue> {
+        // Not while the app is borrowed or gone.
+        drop(self.app()?);
+        Ok(self.controls.json())
+    }
+
+    /// Asks for a new frame (the tests' check that frames keep coming).
+    #[wasm_bindgen(js_name = requestRepaint)]
+    pub fn request_repaint(&self) -> Result<(), JsValue> {
+        self.app()?.request_repaint();
+        Ok(())
     }
 
     #[wasm_bindgen(js_name = hasPanicked)]

@@ -25,6 +25,20 @@ async function main() {
     scenarioToml: () => call(() => handle.scenarioToml()),
     startManoeuvre: (name) => call(() => handle.startManoeuvre(name)),
     benchStepsPerSecond: (steps) => WebHandle.benchStepsPerSecond(steps || 2000000),
+    // For the browser tests: the last frame's controls, rects in CSS pixels
+    // of the page (the first call switches egui's AccessKit tree on, so it
+    // returns none until the next frame), { trees, controls: [...] }.
+    controls: () => call(() => {
+      const r = JSON.parse(handle.controls());
+      const b = canvas.getBoundingClientRect();
+      for (const c of r.controls) {
+        if (c.rect) c.rect = [c.rect[0] + b.left, c.rect[1] + b.top, c.rect[2] + b.left, c.rect[3] + b.top];
+      }
+      return r;
+    }),
+    requestRepaint: () => call(() => handle.requestRepaint()),
+    // The panic message once the app has panicked, else null.
+    panicked: () => (handle.hasPanicked() ? (handle.panicMessage() || 'unknown panic') : null),
     startedMs: null,
     firstFrameMs: null,
   };

@@ -5,38 +5,24 @@
 // input is refused by name, and the browser computes what the native build
 // computes. Figures (frame times, first frame, sizes) are printed and written
 // to target/test-images/browser-figures.json.
+// The wgpu backend comes from TILTLAB_BACKEND (webgl2 or webgpu; see harness.mjs).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { chromium } from 'playwright-core';
+import { root, dist, out, BACKEND, EXPECTED_BACKEND, serveDist, launch } from './harness.mjs';
 
-const root = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../..');
-const dist = path.join(root, 'dist');
-const out = path.join(root, 'target/test-images');
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.json': 'application/json' };
+// The native CLI of the same checkout (cargo's target directory may be elsewhere).
+const cargoTarget = process.env.CARGO_TARGET_DIR ? path.resolve(root, process.env.CARGO_TARGET_DIR) : path.join(root, 'target');
+// Screenshots and figures per backend.
+const suffix = BACKEND === 'webgl2' ? '' : `-${BACKEND}`;
 
 let server, browser, page, url;
 
 before(async () => {
-  assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is missing: run `cargo xtask web` first');
-  fs.mkdirSync(out, { recursive: true });
-  server = http.createServer((req, res) => {
-    const rel = decodeURIComponent(req.url.split('?')[0]).replace(/^\/+/, '') || 'index.html';
-    const file = path.join(dist, rel);
-    if (!file.startsWith(dist) || !fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
-    res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream' });
-    res.end(fs.readFileSync(file));
-  });
-  await new Promise((r) => server.listen(0, '127.0.0.1', r));
-  url = `http://127.0.0.1:${server.address().port}/`;
-  browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync',
-      '--no-first-run', '--disable-quic', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'],
-  });
+  ({ server, url } = await serveDist());
+  browser = await launch();
   page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   page.on('console', (m) => { if (m.type() === 'error') console.log('[page]', m.text()); });
   page.on('pageerror', (e) => console.log('[page error]', e.message));
@@ -81,7 +67,7 @@ test('the page title names Tiltlab', async () => {
 
 test('the canvas shows the quadcopter, thrust arrows and plots', async () => {
   await page.waitForTimeout(1000);
-  const png = await page.screenshot({ path: path.join(out, 'browser.png') });
+  const png = await page.screenshot({ path: path.join(out, `browser${suffix}.png`) });
   const px = await pixelClasses(png);
   console.log('pixels', JSON.stringify(px));
   // A blank canvas is one colour; the panels, plots and vehicle cover about 19 % of
@@ -102,7 +88,7 @@ test('getState reports time advancing and the documented fields', async () => {
   }
   assert.equal(s1.rpm.length, 4);
   assert.ok(s1.t > s0.t + 0.2, `t ${s0.t} -> ${s1.t}`);
-  assert.match(s1.backend, /gl|webgpu/i);
+  assert.equal(s1.backend, EXPECTED_BACKEND, `TILTLAB_BACKEND=${BACKEND}`);
 });
 
 test('setConfig with a new tilt changes the thrust direction reported', async () => {
@@ -126,7 +112,7 @@ test('bad setConfig input is refused by name and changes nothing', async () => {
 test('the browser computes the native numbers (reference V-tail yaw manoeuvre)', async () => {
   // Native reference: the CLI's paper run, read from its CSV.
   const csvDir = path.join(out, 'browser-ref');
-  const native = JSON.parse(execFileSync(path.join(root, 'target/debug/tiltlab'), ['paper', '--json', '--out', csvDir]).toString());
+  const native = JSON.parse(execFileSync(path.join(cargoTarget, 'debug/tiltlab'), ['paper', '--json', '--out', csvDir]).toString());
   await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', paused: false, time_scale: 4 }));
   await page.evaluate(() => window.tiltlab.startManoeuvre('yaw'));
   await page.waitForFunction(() => window.tiltlab.getState().last_peak !== null, null, { timeout: 30000 });
@@ -148,9 +134,9 @@ test('frame budget figures are recorded', async () => {
   const first = await page.evaluate(() => window.tiltlab.firstFrameMs);
   const wasmSteps = await page.evaluate(() => window.tiltlab.benchStepsPerSecond(1000000));
   const size = JSON.parse(fs.readFileSync(path.join(dist, 'size.json')));
-  const figures = { frame_median_ms: stats.median_ms, frame_p95_ms: stats.p95_ms, frames: stats.frames, first_frame_ms: first, wasm_steps_per_s: wasmSteps, download_raw_bytes: size.raw_bytes, download_gzip_bytes: size.gzip_bytes };
+  const figures = { backend: BACKEND, frame_median_ms: stats.median_ms, frame_p95_ms: stats.p95_ms, frames: stats.frames, first_frame_ms: first, wasm_steps_per_s: wasmSteps, download_raw_bytes: size.raw_bytes, download_gzip_bytes: size.gzip_bytes };
   console.log('figures', JSON.stringify(figures));
-  fs.writeFileSync(path.join(out, 'browser-figures.json'), JSON.stringify(figures, null, 2));
+  fs.writeFileSync(path.join(out, `browser-figures${suffix}.json`), JSON.stringify(figures, null, 2));
   assert.ok(stats.frames > 30, `only ${stats.frames} frames`);
   assert.ok(Number.isFinite(stats.median_ms) && Number.isFinite(stats.p95_ms));
   assert.ok(wasmSteps > 1e5, `wasm steps/s ${wasmSteps}`);

@@ -1,0 +1,364 @@
+// Presses every control of the web app in headless Chromium with real mouse
+// and keyboard input, on the backend TILTLAB_BACKEND names (webgl2 or webgpu),
+// so that a control whose action panics in the browser fails this test.
+//
+// The controls come from window.tiltlab.controls() (egui's AccessKit tree of
+// the last frame: role, label, section path, rect in CSS pixels, state). The
+// walker re-reads them after every press (sections open, presets change the
+// layout), presses the first one not pressed yet (known by role, section
+// path, row label, label and order), scrolling the side panel with the mouse
+// wheel when it lies outside the viewport, and after each press checks that
+// the app has not panicked, the page threw nothing, and frames keep coming.
+// Collapsing sections are clicked (and clicked again if that closed them), so
+// every nested section ends up open and its controls are pressed too.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { out, BACKEND, EXPECTED_BACKEND, serveDist, launch, waitForFirstFrame } from './harness.mjs';
+
+// Hard bounds: a walk that does not end is a failure, not a hang.
+const MAX_PRESSES = 800;
+const WALK_BUDGET_MS = 4 * 60 * 1000;
+// TILTLAB_WALK_VERBOSE=1 prints each press.
+const verbose = !!process.env.TILTLAB_WALK_VERBOSE;
+// Controls not pressed on purpose, by role + label; each with its reason.
+// (None are expected: nothing in the app leaves the page or opens an OS dialog.)
+const SKIP = [
+  { role: 'link', reason: 'a hyperlink leaves the page' },
+];
+
+// Smaller than the app tests' 1280 x 800: SwiftShader draws about twice as
+// many frames a second, and the walk is bound by frames (each press waits
+// for the frames that handle its input). The side panel then scrolls more.
+const viewport = { w: 960, h: 640 };
+
+let server, browser, context, page, url;
+const pageErrors = [];
+const downloads = [];
+
+before(async () => {
+  ({ server, url } = await serveDist());
+  browser = await launch();
+  context = await browser.newContext({ viewport: { width: viewport.w, height: viewport.h }, acceptDownloads: true });
+  await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: url.replace(/\/$/, '') });
+  page = await context.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') console.log('[page]', m.text()); });
+  page.on('pageerror', (e) => { pageErrors.push(e.message); console.log('[page error]', e.message); });
+  page.on('download', (d) => { downloads.push(d.suggestedFilename()); });
+  page.on('dialog', (d) => d.dismiss().catch(() => {}));
+  await page.goto(url);
+  await waitForFirstFrame(page);
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+const keyOf = (c) => `${c.role}|${c.path.join(' / ')}|${c.context}|${c.label}|${c.index}`;
+const describe = (c) => `${c.role} "${c.label || c.context || '(unlabelled)'}"${c.path.length ? ` in ${c.path.join(' > ')}` : ''}${c.index ? ` #${c.index + 1}` : ''}`;
+const centre = (c) => [(c.rect[0] + c.rect[2]) / 2, (c.rect[1] + c.rect[3]) / 2];
+
+// One round trip: the app's panic message (or the page's error text), the
+// frames drawn so far, and (when asked) the controls of the last frame.
+async function probe(withControls) {
+  return page.evaluate((wc) => {
+    const status = document.getElementById('tiltlab_status');
+    const t = window.tiltlab;
+    const crash = !t ? 'no window.tiltlab' : t.panicked() || (status && status.className === 'error' ? status.textContent : null);
+    if (crash) return { crash };
+    t.requestRepaint();
+    const r = wc ? t.controls() : null;
+    return { crash: null, frames: t.frameStats().frames_drawn, trees: r ? r.trees : null, controls: r ? r.controls : null };
+  }, withControls);
+}
+
+// Waits until `n` more frames have been drawn (asking for them), or throws:
+// the app panicked, or frames stopped coming.
+async function frames(n, what) {
+  const t0 = Date.now();
+  const first = await probe(false);
+  if (first.crash) throw new Error(`${what}: the app panicked: ${first.crash}`);
+  for (;;) {
+    await sleep(20);
+    const p = await probe(false);
+    if (p.crash) throw new Error(`${what}: the app panicked: ${p.crash}`);
+    if (p.frames >= first.frames + n) return;
+    if (Date.now() - t0 > 10000) throw new Error(`${what}: frames stopped (${first.frames} -> ${p.frames} in 10 s)`);
+  }
+}
+
+// The controls of a frame drawn after this call (so after the last input):
+// also the check that frames keep coming and the app has not panicked. Waits
+// on the cheap frame counter and reads the list once (building it costs).
+async function controls(what = 'reading the controls') {
+  await frames(1, what);
+  const p = await probe(true);
+  if (p.crash) throw new Error(`${what}: the app panicked: ${p.crash}`);
+  return p.controls;
+}
+
+const visible = (c) => {
+  if (!c.rect) return false;
+  const [x, y] = centre(c);
+  return x > 2 && x < viewport.w - 2 && y > 6 && y < viewport.h - 6;
+};
+
+// Scrolls (mouse wheel over the control's column) until the control's centre
+// is in the viewport; returns the control as it now is, or null when gone.
+async function reveal(c, find) {
+  for (let i = 0; i < 25; i++) {
+    if (visible(c)) return c;
+    const [x, y] = centre(c);
+    const dy = Math.max(-600, Math.min(600, y - viewport.h / 2));
+    await page.mouse.move(Math.max(5, Math.min(viewport.w - 5, x)), viewport.h / 2);
+    await page.mouse.wheel(0, dy);
+    await frames(2, `scrolling to ${describe(c)}`);
+    c = find(await controls(`scrolling to ${describe(c)}`));
+    if (!c) return null;
+  }
+  return visible(c) ? c : null;
+}
+
+// Real mouse input. A click's press and release may land in one frame (egui
+// tells a click from its events, as from a fast person); a drag's press and
+// moves come in one frame and its release in the next, so that egui sees the
+// pointer held down and moved. The caller's next controls() read waits for
+// the frame that handles the release.
+async function click(c) {
+  const [x, y] = centre(c);
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  await page.mouse.up();
+}
+
+async function drag(c, dx, dy, what) {
+  const [x, y] = centre(c);
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  await page.mouse.move(x + dx / 2, y + dy / 2);
+  await page.mouse.move(x + dx, y + dy);
+  await frames(1, what);
+  await page.mouse.up();
+}
+
+test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WALK_BUDGET_MS + 60000 }, async () => {
+  const s = await page.evaluate(() => window.tiltlab.getState());
+  assert.equal(s.backend, EXPECTED_BACKEND, `TILTLAB_BACKEND=${BACKEND}`);
+  const started = Date.now();
+  // The first call switches the AccessKit tree on.
+  await page.evaluate(() => window.tiltlab.controls());
+  await frames(2, 'switching the control tree on');
+
+  const found = new Map(); // key -> control as first seen
+  const pressed = new Map(); // key -> { how, effect }
+  const skipped = new Map(); // key -> reason
+  const pressedDisabled = [];
+  const noEffect = [];
+  const refused = [];
+  let presses = 0;
+  let list = await controls();
+  const note = (l) => { for (const c of l) if (!found.has(keyOf(c))) found.set(keyOf(c), c); };
+  note(list);
+
+  // Presses one control; returns what was done, whether it had the effect
+  // its input should have, and the controls of the frame after it.
+  async function press(c) {
+    const key = keyOf(c);
+    const find = (l) => l.find((d) => keyOf(d) === key);
+    const what = `pressing ${describe(c)}`;
+    const seen = await reveal(c, find);
+    if (!seen) return { how: 'vanished', list: await controls(what) };
+    c = seen;
+    const before = c;
+    switch (c.role) {
+      case 'slider':
+      case 'drag_value': {
+        const w = c.rect[2] - c.rect[0];
+        await drag(c, Math.min(30, Math.max(10, w / 4)), 0, what);
+        let list = await controls(what);
+        let now = find(list);
+        if (now && now.numeric === before.numeric) {
+          // At the top of its range: the other way.
+          await drag(now, -Math.min(60, Math.max(20, w / 2)), 0, what);
+          list = await controls(what);
+          now = find(list);
+        }
+        return { how: 'dragged', effect: !now || now.numeric !== before.numeric, list };
+      }
+      case 'text_field': {
+        await click(c);
+        await frames(1, what);
+        await page.keyboard.type('1');
+        await page.keyboard.press('Enter');
+        await frames(1, what);
+        await page.keyboard.press('Tab');
+        await frames(1, what);
+        // Focus off the field (the flight keys must reach the app again).
+        await page.keyboard.press('Escape');
+        const list = await controls(what);
+        const now = find(list);
+        return { how: 'typed', effect: !now || now.value !== before.value, list };
+      }
+      case 'splitter':
+      case 'scroll_bar':
+      case 'area': {
+        const sideways = c.role === 'splitter' ? (c.rect[2] - c.rect[0] < c.rect[3] - c.rect[1]) : true;
+        if (c.role === 'splitter') await drag(c, sideways ? 12 : 0, sideways ? 0 : -12, what);
+        else await drag(c, 14, 10, what);
+        return { how: 'dragged', effect: true, list: await controls(what) };
+      }
+      case 'collapsing_header': {
+        await click(c);
+        let list = await controls(what);
+        let now = find(list);
+        const effect = !now || now.expanded !== before.expanded;
+        if (now && now.expanded === false) {
+          // That closed it: open it again, so that its controls are pressed too.
+          now = await reveal(now, find);
+          if (now) {
+            await click(now);
+            list = await controls(what);
+          }
+        }
+        return { how: 'clicked', effect, list };
+      }
+      case 'combo_box': {
+        await click(c);
+        const opened = await controls(what);
+        const options = opened.filter((d) => d.role === 'option');
+        note(opened);
+        for (const o of options) {
+          // Each option from a freshly opened list.
+          let l = await controls(what);
+          const cb = find(l);
+          if (!l.some((d) => keyOf(d) === keyOf(o)) && cb) {
+            await click(cb);
+            l = await controls(what);
+          }
+          const o2 = l.find((d) => keyOf(d) === keyOf(o));
+          if (o2 && visible(o2)) {
+            await click(o2);
+            pressed.set(keyOf(o), { how: 'chosen', effect: true });
+            presses++;
+          }
+        }
+        await page.keyboard.press('Escape');
+        return { how: 'opened', effect: options.length > 0, list: await controls(what) };
+      }
+      default: {
+        // button, selectable, checkbox, radio, option, tab, ...
+        await click(c);
+        const list = await controls(what);
+        const now = find(list);
+        const toggles = c.role === 'checkbox';
+        return { how: 'clicked', effect: !toggles || !now || now.toggled !== before.toggled, list };
+      }
+    }
+  }
+
+  const skipReason = (c) => SKIP.find((s) => s.role === c.role && (!s.label || s.label === c.label))?.reason;
+  // Radios pressed earlier and now off: pressing one again may enable controls
+  // that a mode disabled (the motor sliders under the stabilised mode).
+  const retried = new Set();
+  const groups = [];
+  for (;;) {
+    assert.ok(Date.now() - started < WALK_BUDGET_MS, `the walk took over ${WALK_BUDGET_MS / 1000} s (${presses} presses)`);
+    assert.ok(presses < MAX_PRESSES, `over ${MAX_PRESSES} presses: the walk does not end`);
+    const pending = (c) => !pressed.has(keyOf(c)) && !skipped.has(keyOf(c));
+    // What a press revealed is pressed next, before another press can take it
+    // away again (a ghost's "remove" comes before the ghost's legend entries
+    // and options), and last first for the same reason; then the rest in
+    // layout order.
+    let next = null;
+    while (!next && groups.length) {
+      const top = groups[groups.length - 1];
+      const ready = list.filter((c) => top.has(keyOf(c)) && pending(c) && c.enabled);
+      if (ready.length) next = ready[ready.length - 1];
+      else groups.pop();
+    }
+    next = next || list.find((c) => pending(c) && c.enabled);
+    if (!next) {
+      const disabled = list.filter((c) => !pressed.has(keyOf(c)) && !skipped.has(keyOf(c)));
+      if (disabled.length === 0) break;
+      const radio = list.find((c) => c.role === 'radio' && c.enabled && c.toggled === 'false' && pressed.has(keyOf(c)) && !retried.has(keyOf(c)));
+      if (radio) {
+        retried.add(keyOf(radio));
+        console.log(`  ${disabled.length} disabled (${describe(disabled[0])}...): pressing ${describe(radio)} again`);
+        next = radio;
+      } else {
+        // Nothing enables them: press them as they are (a click on a disabled control).
+        next = disabled[0];
+        pressedDisabled.push(describe(next));
+      }
+    }
+    const reason = skipReason(next);
+    if (reason) {
+      skipped.set(keyOf(next), reason);
+      continue;
+    }
+    const errorsBefore = pageErrors.length;
+    let result;
+    try {
+      result = await press(next);
+    } catch (e) {
+      throw new Error(`${e.message}; page errors: ${JSON.stringify(pageErrors.slice(errorsBefore))}`);
+    }
+    presses++;
+    if (verbose) console.log(`  ${((Date.now() - started) / 1000).toFixed(1)} s: ${result.how} ${describe(next)}`);
+    if (!pressed.has(keyOf(next))) pressed.set(keyOf(next), { how: result.how, effect: result.effect });
+    // Sections open and close, values move, text arrives: else the input did
+    // not reach the widget. (A checkbox may be refused by the app, e.g. a
+    // third compared configuration: reported, not asserted.)
+    if (result.effect === false && next.enabled) {
+      (['collapsing_header', 'slider', 'drag_value', 'text_field'].includes(next.role) ? noEffect : refused).push(describe(next));
+    }
+    assert.deepEqual(pageErrors.slice(errorsBefore), [], `pressing ${describe(next)}: the page threw`);
+    // press() read the controls of a frame after the input: frames keep coming.
+    list = result.list;
+    const revealed = new Set(list.map(keyOf).filter((k) => !found.has(k)));
+    if (revealed.size) groups.push(revealed);
+    note(list);
+  }
+  const ms = Date.now() - started;
+
+  // Every control found was pressed, or skipped with its reason. A control
+  // that left the layout before its turn (a row whose label changed, a ghost
+  // removed) counts when the same control (role, section and label) was
+  // pressed under its other name; it is listed.
+  const sameControl = (k) => k.split('|').filter((_, i) => i !== 2 && i !== 4).join('|');
+  const pressedSame = new Set([...pressed.keys()].map(sameControl));
+  const left = [...found.keys()].filter((k) => !pressed.has(k) && !skipped.has(k));
+  const equivalent = left.filter((k) => pressedSame.has(sameControl(k)));
+  const notPressed = left.filter((k) => !pressedSame.has(sameControl(k)));
+  const vanished = [...pressed.entries()].filter(([, r]) => r.how === 'vanished').map(([k]) => k);
+  const byRole = {};
+  for (const [k, r] of pressed) {
+    if (r.how === 'vanished') continue;
+    const role = found.get(k)?.role || k.split('|')[0];
+    byRole[role] = (byRole[role] || 0) + 1;
+  }
+  const total = Object.values(byRole).reduce((a, b) => a + b, 0);
+  const summary = {
+    backend: BACKEND, found: found.size, pressed: total, presses, skipped: Object.fromEntries(skipped),
+    vanished_before_pressed: vanished, left_before_their_turn_same_control_pressed: equivalent, pressed_while_disabled: pressedDisabled, no_visible_effect: noEffect, toggle_refused_by_app: refused,
+    by_role: byRole, downloads, walk_s: +(ms / 1000).toFixed(1),
+  };
+  console.log('controls', JSON.stringify(summary, null, 1));
+  fs.mkdirSync(out, { recursive: true });
+  fs.writeFileSync(path.join(out, `browser-controls-${BACKEND}.json`), JSON.stringify(summary, null, 2));
+
+  assert.deepEqual(notPressed, [], 'controls found but not pressed');
+  assert.equal(total + skipped.size + vanished.length + equivalent.length, found.size);
+  // A control seen once that disappeared before its turn (a label that changed) must be rare.
+  assert.ok(vanished.length <= found.size / 10, `too many controls vanished before their turn: ${vanished.join(', ')}`);
+  assert.ok(total > 50, `only ${total} controls pressed`);
+  for (const role of ['button', 'checkbox', 'radio', 'slider', 'drag_value', 'text_field', 'collapsing_header', 'selectable']) {
+    assert.ok(byRole[role] > 0, `no ${role} pressed`);
+  }
+  // Real input reached the widgets: checkboxes toggled, sections opened and closed, values moved.
+  assert.deepEqual(noEffect, [], 'pressed without the effect the input should have');
+  assert.ok(downloads.length >= 2, `downloads: ${JSON.stringify(downloads)}`);
+});

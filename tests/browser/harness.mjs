@@ -1,0 +1,62 @@
+// What the browser tests share: the static server for dist/, and headless
+// Chromium started for one wgpu backend.
+//
+// TILTLAB_BACKEND picks it: `webgl2` (the default; Chromium here has no
+// WebGPU adapter, so wgpu falls back to WebGL2 on ANGLE/SwiftShader) or
+// `webgpu` (SwiftShader's Vulkan under Chromium's WebGPU, with the flags that
+// also composite the canvas; see /work/shared/TOOLCHAIN.md).
+import assert from 'node:assert/strict';
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import { chromium } from 'playwright-core';
+
+export const root = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../..');
+// TILTLAB_DIST: another built site (default dist/).
+export const dist = process.env.TILTLAB_DIST ? path.resolve(process.env.TILTLAB_DIST) : path.join(root, 'dist');
+export const out = path.join(root, 'target/test-images');
+
+export const BACKEND = (process.env.TILTLAB_BACKEND || 'webgl2').toLowerCase();
+if (!['webgl2', 'webgpu'].includes(BACKEND)) {
+  throw new Error(`TILTLAB_BACKEND must be webgl2 or webgpu, not ${BACKEND}`);
+}
+/// The backend string getState() reports: wgpu's Backend in lower case.
+export const EXPECTED_BACKEND = BACKEND === 'webgpu' ? 'browserwebgpu' : 'gl';
+
+const COMMON = ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync',
+  '--no-first-run', '--disable-quic', '--enable-unsafe-swiftshader'];
+const BACKEND_ARGS = {
+  webgl2: ['--use-angle=swiftshader'],
+  webgpu: ['--enable-unsafe-webgpu', '--enable-gpu-rasterization', '--use-angle=vulkan',
+    '--enable-features=Vulkan', '--use-vulkan=swiftshader'],
+};
+
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.json': 'application/json' };
+
+/// Serves dist/ on 127.0.0.1 (a secure context); resolves to { server, url }.
+export async function serveDist() {
+  assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is missing: run `cargo xtask web` first');
+  fs.mkdirSync(out, { recursive: true });
+  const server = http.createServer((req, res) => {
+    const rel = decodeURIComponent(req.url.split('?')[0]).replace(/^\/+/, '') || 'index.html';
+    const file = path.join(dist, rel);
+    if (!file.startsWith(dist) || !fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
+    res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream' });
+    res.end(fs.readFileSync(file));
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  return { server, url: `http://127.0.0.1:${server.address().port}/` };
+}
+
+/// Headless Chromium for the chosen backend.
+export function launch() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    args: [...COMMON, ...BACKEND_ARGS[BACKEND]],
+  });
+}
+
+/// Waits for the app's first drawn frame.
+export async function waitForFirstFrame(page) {
+  await page.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
+}
