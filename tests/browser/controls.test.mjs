@@ -341,10 +341,13 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
     byRole[role] = (byRole[role] || 0) + 1;
   }
   const total = Object.values(byRole).reduce((a, b) => a + b, 0);
+  // "Copy share link" wrote the clipboard (permission granted above); logged, as
+  // a headless clipboard read is not always allowed.
+  const clipboard = await page.evaluate(() => navigator.clipboard.readText().catch((e) => `unreadable: ${e.message}`));
   const summary = {
     backend: BACKEND, found: found.size, pressed: total, presses, skipped: Object.fromEntries(skipped),
     vanished_before_pressed: vanished, left_before_their_turn_same_control_pressed: equivalent, pressed_while_disabled: pressedDisabled, no_visible_effect: noEffect, toggle_refused_by_app: refused,
-    by_role: byRole, downloads, walk_s: +(ms / 1000).toFixed(1),
+    by_role: byRole, downloads, clipboard: clipboard.slice(0, 60), walk_s: +(ms / 1000).toFixed(1),
   };
   console.log('controls', JSON.stringify(summary, null, 1));
   fs.mkdirSync(out, { recursive: true });
