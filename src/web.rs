@@ -86,20 +86,21 @@ impl WebHandle {
     #[wasm_bindgen(js_name = frameStats)]
     pub fn frame_stats(&self) -> Result<String, JsValue> {
         let app = self.app()?;
-        let s = app.frame_stats();
-        Ok(serde_json::json!({ "frames": s.frames, "median_ms": s.median_ms, "p95_ms": s.p95_ms, "max_ms": s.max_ms, "frames_drawn": app.frames }).to_string())
+        serde_json::to_string(&app.frame_stats()).map_err(|e| JsValue::from_str(&e.to_string()))
     }
 
     /// Replays one of the paper's manoeuvres from trim: `yaw`, `pitch`, `roll` or `disturbance`.
     #[wasm_bindgen(js_name = startManoeuvre)]
     pub fn start_manoeuvre(&self, name: &str) -> Result<(), JsValue> {
-        let e = crate::studies::experiments::Experiment::from_key(name)
-            .filter(|e| *e != crate::studies::experiments::Experiment::Hover)
-            .ok_or_else(|| {
-                JsValue::from_str(&format!(
-                    "manoeuvre: unknown `{name}` (yaw, pitch, roll, disturbance)"
-                ))
-            })?;
+        use crate::studies::experiments::Experiment;
+        let e = name
+            .parse::<Experiment>()
+            .map_err(|e| e.to_string())
+            .and_then(|e| match e {
+                Experiment::Hover => Err("hover is no manoeuvre".to_owned()),
+                e => Ok(e),
+            })
+            .map_err(|e| JsValue::from_str(&format!("manoeuvre: {e}")))?;
         let mut app = self.app()?;
         app.live.start_manoeuvre(e);
         app.request_repaint();

@@ -15,7 +15,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { out, BACKEND, EXPECTED_BACKEND, serveDist, launch, waitForFirstFrame } from './harness.mjs';
+import { out, BACKEND, EXPECTED_BACKEND, serveDist, launch, openApp, closeAll, sleep } from './harness.mjs';
 
 // Hard bounds: a walk that does not end is a failure, not a hang.
 const MAX_PRESSES = 800;
@@ -26,6 +26,11 @@ const verbose = !!process.env.TILTLAB_WALK_VERBOSE;
 // (None are expected: nothing in the app leaves the page or opens an OS dialog.)
 const SKIP = [
   { role: 'link', reason: 'a hyperlink leaves the page' },
+  // The result card appears when a manoeuvre ends and goes when one of its
+  // buttons is pressed, taking the others with it.
+  ...['Fly it again', 'Keep flying', 'Close window'].map((label) => ({
+    role: 'button', label, reason: 'on the manoeuvre result card, which closes when one of its buttons is pressed; first_use.test.mjs clicks each',
+  })),
 ];
 
 // Smaller than the app tests' 1280 x 800: SwiftShader draws about twice as
@@ -43,20 +48,12 @@ before(async () => {
   context = await browser.newContext({ viewport: { width: viewport.w, height: viewport.h }, acceptDownloads: true });
   await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: url.replace(/\/$/, '') });
   page = await context.newPage();
-  page.on('console', (m) => { if (m.type() === 'error') console.log('[page]', m.text()); });
-  page.on('pageerror', (e) => { pageErrors.push(e.message); console.log('[page error]', e.message); });
   page.on('download', (d) => { downloads.push(d.suggestedFilename()); });
   page.on('dialog', (d) => d.dismiss().catch(() => {}));
-  await page.goto(url);
-  await waitForFirstFrame(page);
+  await openApp(page, url, pageErrors);
 });
 
-after(async () => {
-  await browser?.close();
-  server?.close();
-});
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+after(() => closeAll(browser, server));
 const keyOf = (c) => `${c.role}|${c.path.join(' / ')}|${c.context}|${c.label}|${c.index}`;
 const describe = (c) => `${c.role} "${c.label || c.context || '(unlabelled)'}"${c.path.length ? ` in ${c.path.join(' > ')}` : ''}${c.index ? ` #${c.index + 1}` : ''}`;
 const centre = (c) => [(c.rect[0] + c.rect[2]) / 2, (c.rect[1] + c.rect[3]) / 2];

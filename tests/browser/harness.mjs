@@ -60,3 +60,20 @@ export function launch() {
 export async function waitForFirstFrame(page) {
   await page.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
 }
+
+export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+/// Opens the app in `page` with its errors collected into `pageErrors`
+/// (and printed), and waits for the first frame.
+export async function openApp(page, url, pageErrors) {
+  page.on('console', (m) => { if (m.type() === 'error') console.log('[page]', m.text()); });
+  page.on('pageerror', (e) => { pageErrors.push(e.message); console.log('[page error]', e.message); });
+  await page.goto(url);
+  await waitForFirstFrame(page);
+}
+
+/// Closes the browser and the server (an `after` hook).
+export async function closeAll(browser, server) {
+  await browser?.close();
+  server?.close();
+}

@@ -50,18 +50,28 @@ pub struct ManoeuvreResult {
     pub flown: &'static str,
     /// The peak |rate| about the axis within 0.5 s of the input, rad/s.
     pub peak_rate_rad_s: f64,
-    /// The same manoeuvre on each preset, each from its own trim, rad/s
-    /// (the CLI's `tiltlab paper` figures), or why it could not be flown.
-    pub presets: Vec<(Preset, Result<f64, String>)>,
+    /// The same manoeuvre on each preset, each from its own trim (the CLI's
+    /// `tiltlab paper` figures).
+    pub presets: Vec<PresetPeak>,
+}
+
+/// One preset's peak in a [`ManoeuvreResult`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PresetPeak {
+    pub preset: Preset,
+    /// The peak rate, rad/s, or why it could not be flown.
+    pub peak_rate_rad_s: Result<f64, String>,
 }
 
 impl ManoeuvreResult {
     /// The peak over the normal quad's, the paper's comparison.
     pub fn ratio_to_normal(&self) -> Option<f64> {
-        self.presets.iter().find_map(|(p, r)| match (p, r) {
-            (Preset::Normal, Ok(n)) if *n > 0.0 => Some(self.peak_rate_rad_s / n),
-            _ => None,
-        })
+        self.presets
+            .iter()
+            .find_map(|p| match (p.preset, &p.peak_rate_rad_s) {
+                (Preset::Normal, Ok(n)) if *n > 0.0 => Some(self.peak_rate_rad_s / n),
+                _ => None,
+            })
     }
 }
 
@@ -218,7 +228,10 @@ impl LiveSim {
                 peak_rate_rad_s: peak,
                 presets: Preset::ALL
                     .into_iter()
-                    .map(|p| (p, preset_peak(p, experiment)))
+                    .map(|preset| PresetPeak {
+                        preset,
+                        peak_rate_rad_s: preset_peak(preset, experiment),
+                    })
                     .collect(),
             });
         }

@@ -14,7 +14,7 @@ use crate::physics::{Environment, ModelError, MotorOutput, State, Vehicle};
 
 pub use api::PeakReport;
 pub use flight::{Flight, Sample, DT_S, HISTORY_S, SAMPLE_EVERY_STEPS};
-pub use manoeuvre::{Manoeuvre, ManoeuvreResult, MAX_DISTANCE_M, WATCH_AFTER_INPUT_S};
+pub use manoeuvre::{Manoeuvre, ManoeuvreResult, PresetPeak, MAX_DISTANCE_M, WATCH_AFTER_INPUT_S};
 
 /// Most simulated time one frame may catch up on; beyond it the lag is
 /// dropped and counted in [`LiveSim::behind_s`] (shown in the app).

@@ -188,11 +188,11 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
                 }
                 for (i, o) in offsets.iter_mut().enumerate() {
                     moved |= ui
-                        .add(egui::Slider::new(o, -3000.0..=3000.0).text(format!(
-                            "M{} Δrpm from trim ({:.0})",
-                            i + 1,
-                            trim[i]
-                        )))
+                        .add(
+                            egui::Slider::new(o, -3000.0..=3000.0)
+                                .text(format!("M{} Δrpm from trim", i + 1)),
+                        )
+                        .on_hover_text(format!("M{} trims at {:.0} rpm", i + 1, trim[i]))
                         .changed();
                 }
                 if moved {
@@ -360,9 +360,9 @@ pub fn result_card(ctx: &egui::Context, live: &mut LiveSim) {
                 .small(),
             );
             egui::Grid::new("result-presets").show(ui, |ui| {
-                for (p, peak) in &r.presets {
-                    ui.label(p.label());
-                    match peak {
+                for p in &r.presets {
+                    ui.label(p.preset.label());
+                    match &p.peak_rate_rad_s {
                         Ok(x) => ui.label(format!("{x:.3} rad/s")),
                         Err(e) => ui.colored_label(RED, e),
                     };
