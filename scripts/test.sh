@@ -1,14 +1,26 @@
 #!/usr/bin/env bash
-# Tiltlab's whole test suite, from a fresh clone: set-up, native tests
-# (physics, CLI, headless rendering, UI), the physics with the viewer off,
-# the web build and the browser tests in headless Chromium.
+# Tiltlab's whole test suite, from a fresh clone: rustfmt and clippy, set-up,
+# native tests (physics, CLI, headless rendering, UI), the physics with the
+# viewer off, the web build and the browser tests in headless Chromium.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
 stamp() { echo "== [$(( $(date +%s) - start )) s] $*"; }
 
+stamp "cargo fmt --check"
+cargo fmt --all -- --check
+
 stamp "setup"
 bash scripts/setup.sh
+
+# Clippy before the tests: it fails in seconds where the tests take minutes,
+# and it costs the same either way (clippy checks, the tests build: they share
+# no artifacts, so neither order saves the other work).
+stamp "cargo clippy (workspace, all targets, -D warnings)"
+cargo clippy --workspace --all-targets -- -D warnings
+
+stamp "cargo clippy --no-default-features (-D warnings)"
+cargo clippy --all-targets --no-default-features -- -D warnings
 
 stamp "cargo test (native: physics, CLI, rendering, UI)"
 cargo test --all-targets

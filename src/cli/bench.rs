@@ -10,7 +10,7 @@ use tiltlab::studies::experiments::{self, Experiment};
 pub const SWEEP_RUNS: usize = 10_000;
 
 pub fn run(json: bool, threads: Option<usize>) -> Result<(), String> {
-    let clock = std::time::Instant::now();
+    let clock = Instant::now();
     let steps_per_s =
         tiltlab::studies::bench::steps_per_second(5_000_000, &|| clock.elapsed().as_secs_f64());
 

@@ -6,6 +6,8 @@ macro_rules! outln {
         use std::io::Write as _;
         if let Err(e) = writeln!(std::io::stdout().lock(), $($t)*) {
             if e.kind() == std::io::ErrorKind::BrokenPipe {
+                // A closed reader (`| head`) is a normal end, not a failure.
+                #[allow(clippy::exit)]
                 std::process::exit(0);
             }
             return Err(format!("stdout: {e}"));

@@ -183,7 +183,7 @@ fn airspeed_series(records: &[StepRecord]) -> Vec<Series<'static>> {
 pub(super) fn draw(
     path: &Path,
     title: &str,
-    panels: &[(String, Vec<Series>)],
+    panels: &[(String, Vec<Series<'_>>)],
 ) -> Result<(), String> {
     let err = |e: String| format!("{}: {e}", path.display());
     let height = 40 + 260 * panels.len() as u32;
@@ -194,7 +194,7 @@ pub(super) fn draw(
         .map_err(|e| err(e.to_string()))?;
     let areas = root.split_evenly((panels.len(), 1));
     for ((caption, series), area) in panels.iter().zip(areas.iter()) {
-        let series: Vec<Series> = series
+        let series: Vec<Series<'_>> = series
             .iter()
             .map(|(n, pts, c)| {
                 let stride = pts.len().div_ceil(1500).max(1);
@@ -250,7 +250,7 @@ pub(super) fn draw(
 /// Figs. 4 to 9; returns the file names written.
 fn write_figures(out: &Path, runs: &[PaperRun]) -> Result<Vec<String>, String> {
     use Experiment::*;
-    let by_preset = |e: Experiment| -> Vec<(String, Vec<Series>)> {
+    let by_preset = |e: Experiment| -> Vec<(String, Vec<Series<'_>>)> {
         Preset::ALL
             .iter()
             .map(|&p| {
@@ -263,7 +263,7 @@ fn write_figures(out: &Path, runs: &[PaperRun]) -> Result<Vec<String>, String> {
     };
     let vt = |e| &find(runs, Preset::VTail, e).records;
     let dh = |e| &find(runs, Preset::Dihedral, e).records;
-    let figs: Vec<Figure> = vec![
+    let figs: Vec<Figure<'_>> = vec![
         ("fig4_yaw_angles.svg", "Fig. 4: angles during the yaw input (t = 1 s, M1 M2 +1000 rpm, M3 M4 -1000 rpm, 0.06 s)", by_preset(Yaw)),
         (
             "fig5_vtail_yaw_airspeed.svg",

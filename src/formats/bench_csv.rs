@@ -72,7 +72,7 @@ impl Calibration {
                 return Err(FormatError::cell(
                     source,
                     ln,
-                    &thrust_col,
+                    thrust_col,
                     format!("must not be negative, got {thrust}"),
                 ));
             }

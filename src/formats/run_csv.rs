@@ -18,6 +18,9 @@ pub fn header(n: usize) -> Vec<String> {
     h
 }
 
+/// `fmt::Write` into a `String` only fails if a `Display` impl does, and f64's does not.
+const STRING_WRITE: &str = "formatting an f64 into a String cannot fail";
+
 /// Appends one record as a CSV line.
 pub fn write_record(line: &mut String, r: &StepRecord) {
     use std::fmt::Write as _;
@@ -42,7 +45,7 @@ pub fn write_record(line: &mut String, r: &StepRecord) {
         if k > 0 {
             line.push(',');
         }
-        let _: std::fmt::Result = write!(line, "{v}");
+        write!(line, "{v}").expect(STRING_WRITE);
     }
     for m in &r.motors {
         for v in [
@@ -54,7 +57,7 @@ pub fn write_record(line: &mut String, r: &StepRecord) {
             m.torque_n_m,
             m.v_axial_m_s,
         ] {
-            let _: std::fmt::Result = write!(line, ",{v}");
+            write!(line, ",{v}").expect(STRING_WRITE);
         }
     }
     line.push('\n');

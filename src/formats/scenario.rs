@@ -257,7 +257,7 @@ pub fn propeller_from_file(
                 format!("unknown propeller table `{key}`; known: `{APC_9X45MR_KEY}`"),
             ));
         }
-        let mut prop = crate::formats::propeller_csv::apc_9x45mr();
+        let mut prop = propeller_csv::apc_9x45mr();
         prop.diameter_m = p.diameter_m.unwrap_or(APC_9X45MR_DIAMETER_M);
         return Ok(prop);
     }
@@ -318,6 +318,9 @@ pub fn propeller_to_file(p: &Propeller) -> PropellerFile {
             cp: Some(*cp),
             ..Default::default()
         },
+        // Exact on purpose: the diameter is left out only when it is the table's
+        // own, bit for bit, so that reading the file back gives the same value.
+        #[allow(clippy::float_cmp_const)]
         PropellerKind::Table(_) if p.name == APC_9X45MR_KEY => PropellerFile {
             data: Some(p.name.clone()),
             diameter_m: (p.diameter_m != APC_9X45MR_DIAMETER_M).then_some(p.diameter_m),

@@ -88,8 +88,11 @@ fn run_with_timeout(cmd: &mut Command, limit: Duration) -> bool {
             Ok(Some(status)) => return status.success(),
             Ok(None) if start.elapsed() < limit => std::thread::sleep(Duration::from_millis(200)),
             _ => {
-                let _ = child.kill();
-                let _ = child.wait();
+                // Timed out (or try_wait failed): stop and reap it. A kill that
+                // fails means it has already exited, which is what we want.
+                if child.kill().is_ok() {
+                    child.wait().ok();
+                }
                 return false;
             }
         }
@@ -121,7 +124,9 @@ fn toolchain() -> Result<Toolchain, String> {
         .unwrap_or(false);
     if is_root && which("apt-get") {
         eprintln!("xtask: apt-get install rustc-web cargo-web rust-web-src lld ...");
-        let _ = run_status(Command::new("apt-get").arg("update").arg("-qq"));
+        if !run_status(Command::new("apt-get").arg("update").arg("-qq")) {
+            eprintln!("xtask: apt-get update failed; trying the install with the old lists");
+        }
         let ok = run_status(
             Command::new("apt-get")
                 .args([
@@ -211,10 +216,10 @@ fn check_bindgen_pin(root: &Path) -> Result<(), String> {
     }
 }
 
-fn gzip_len(bytes: &[u8]) -> usize {
+fn gzip_len(bytes: &[u8]) -> std::io::Result<usize> {
     let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
-    let _ = e.write_all(bytes);
-    e.finish().map(|v| v.len()).unwrap_or(0)
+    e.write_all(bytes)?;
+    Ok(e.finish()?.len())
 }
 
 /// Finds a working wasm-opt (binaryen >= 110; Debian's 108 breaks the module).
@@ -239,7 +244,12 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
     check_bindgen_pin(&root)?;
     let wasm = build_wasm(&root)?;
     let dist = root.join("dist");
-    let _ = std::fs::remove_dir_all(&dist);
+    match std::fs::remove_dir_all(&dist) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(format!("{}: {e}", dist.display()));
+        }
+        _ => {}
+    }
     std::fs::create_dir_all(&dist).map_err(|e| format!("dist: {e}"))?;
     eprintln!("xtask: wasm-bindgen {WASM_BINDGEN}");
     let mut b = wasm_bindgen_cli_support::Bindgen::new();
@@ -305,7 +315,7 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
     files.sort();
     for p in files {
         let bytes = std::fs::read(&p).map_err(|e| e.to_string())?;
-        let gz = gzip_len(&bytes);
+        let gz = gzip_len(&bytes).map_err(|e| format!("gzip {}: {e}", p.display()))?;
         total += bytes.len();
         total_gz += gz;
         report.push(format!(
@@ -365,7 +375,17 @@ fn serve_cmd(args: &[String]) -> Result<(), String> {
     for stream in listener.incoming().flatten() {
         let dist = dist.clone();
         std::thread::spawn(move || {
-            let _ = handle(stream, &dist);
+            // A failed request is reported and the server goes on; a browser
+            // closing or idling out a connection is routine and stays quiet.
+            use std::io::ErrorKind::{BrokenPipe, ConnectionReset, TimedOut, WouldBlock};
+            if let Err(e) = handle(stream, &dist) {
+                if !matches!(
+                    e.kind(),
+                    BrokenPipe | ConnectionReset | TimedOut | WouldBlock
+                ) {
+                    eprintln!("xtask serve: {e}");
+                }
+            }
         });
     }
     Ok(())

@@ -3,7 +3,7 @@
 //! (the advance ratio uses airspeed, not ground speed). All are off in the
 //! presets, and off they change nothing.
 
-mod common;
+use crate::common;
 
 use glam::DVec3;
 use tiltlab::formats::scenario::ScenarioFile;
@@ -140,7 +140,7 @@ fn wind_enters_through_airspeed_not_ground_speed() {
 
 #[test]
 fn options_are_read_from_scenarios_and_checked_by_name() {
-    let base = include_str!("../scenarios/issue_example.toml");
+    let base = include_str!("../../scenarios/issue_example.toml");
     let text = format!(
         "{base}\n[options]\nmotor_time_constant_s = 0.03\nrotor_drag_n_per_m_s_per_rev_s = 0.001\n"
     );
@@ -150,12 +150,10 @@ fn options_are_read_from_scenarios_and_checked_by_name() {
         .unwrap();
     assert_eq!(sc.vehicle.options.motor_time_constant_s, 0.03);
     assert_eq!(sc.vehicle.options.rotor_drag_n_per_m_s_per_rev_s, 0.001);
-    let back = ScenarioFile::from_toml(
-        &tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml(),
-    )
-    .unwrap()
-    .to_scenario(None)
-    .unwrap();
+    let back = ScenarioFile::from_toml(&ScenarioFile::from_scenario(&sc).to_toml())
+        .unwrap()
+        .to_scenario(None)
+        .unwrap();
     assert_eq!(back.vehicle.options, sc.vehicle.options);
     let bad = format!("{base}\n[options]\nrotor_drag_n_per_m_s_per_rev_s = -1\n");
     let e = ScenarioFile::from_toml(&bad)

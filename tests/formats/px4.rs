@@ -1,7 +1,6 @@
 //! PX4 geometry export and import: the round trip keeps positions, tilts and
 //! spins, for the three presets and for random geometries; bad parameter
 //! files are refused by name.
-#![cfg(feature = "cli")]
 
 use std::process::Command;
 

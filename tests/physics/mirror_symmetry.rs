@@ -5,7 +5,7 @@
 //! same arithmetic on mirrored numbers, so they agree to rounding; we allow
 //! 1e-9 (rad, m) over 3 s of an asymmetric V-tail manoeuvre.
 
-mod common;
+use crate::common;
 
 use common::*;
 use tiltlab::physics::presets::Preset;

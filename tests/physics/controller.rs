@@ -3,7 +3,7 @@
 //! what the effectiveness matrix says when nothing saturates, gives attitude
 //! priority over yaw when the motors run out, and rejects bad gains by name.
 
-mod common;
+use crate::common;
 
 use tiltlab::physics::control::{Controller, Gains, Mode, Setpoint, Sticks};
 use tiltlab::physics::dynamics::quat_from_euler;

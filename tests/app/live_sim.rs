@@ -1,7 +1,6 @@
 //! The app's live simulation: fixed steps paced to real time, time scale,
 //! pause and single step, visible lag, manoeuvre replays that match the
 //! CLI's experiments exactly, and the embedding API's checks.
-#![cfg(feature = "viewer")]
 
 use tiltlab::app::live::{LiveSim, MAX_CATCH_UP_S};
 use tiltlab::physics::presets::Preset;

@@ -5,7 +5,7 @@
 //! 2 s at dt = 8, 4 and 2 ms with a dt = 0.25 ms reference, and expects each
 //! ratio within 16 +- 25 % (the leading-term estimate is only asymptotic).
 
-mod common;
+use crate::common;
 
 use common::*;
 use glam::DVec3;

@@ -5,7 +5,7 @@
 //! names a field (a key path, a parameter, a file line).
 //!
 //! CI runs the default case count; the documented long run is
-//! `PROPTEST_CASES=1000000 cargo test --release --test fuzz_parsers`
+//! `PROPTEST_CASES=1000000 cargo test --release --test formats -- fuzz_parsers::`
 //! (one million cases per parser).
 
 use proptest::prelude::*;
@@ -16,14 +16,14 @@ use tiltlab::formats::px4::{parse_params, rotors_from_params};
 use tiltlab::formats::scenario::ScenarioFile;
 use tiltlab::studies::replay::{self, Corrections};
 
-const SCENARIO: &str = include_str!("../scenarios/issue_example.toml");
-const CONTROLLED: &str = include_str!("../scenarios/vtail_controlled.toml");
-const BENCH: &str = include_str!("../assets/validation/bench.csv");
-const VALIDATION_SCENARIO: &str = include_str!("../assets/validation/vtail.toml");
+const SCENARIO: &str = include_str!("../../scenarios/issue_example.toml");
+const CONTROLLED: &str = include_str!("../../scenarios/vtail_controlled.toml");
+const BENCH: &str = include_str!("../../assets/validation/bench.csv");
+const VALIDATION_SCENARIO: &str = include_str!("../../assets/validation/vtail.toml");
 
 /// The shipped exact log cut to its first 25 lines (short to replay).
 fn short_log() -> String {
-    include_str!("../assets/validation/log_exact.csv")
+    include_str!("../../assets/validation/log_exact.csv")
         .lines()
         .take(25)
         .collect::<Vec<_>>()
@@ -67,7 +67,7 @@ fn log_and_bench(log: &str, bench: &str) {
         }
     }
 }
-const PER3: &str = include_str!("../assets/propellers/source/APC_PER3_9x45MR_v2022.dat");
+const PER3: &str = include_str!("../../assets/propellers/source/APC_PER3_9x45MR_v2022.dat");
 
 /// PROPTEST_CASES when set, else `ci_default` (the PER3 file is 158 kB, so its
 /// default is smaller).

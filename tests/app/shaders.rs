@@ -1,5 +1,4 @@
 //! Every WGSL shader parses and validates with naga (no GPU needed).
-#![cfg(all(feature = "viewer", not(target_arch = "wasm32")))]
 
 #[test]
 fn wgsl_shaders_validate() {

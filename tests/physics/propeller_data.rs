@@ -5,7 +5,7 @@ use tiltlab::formats::per3::parse_per3;
 use tiltlab::formats::propeller_csv::APC_9X45MR_CSV;
 use tiltlab::physics::propeller::{PropellerKind, PropellerTable};
 
-const PER3: &[u8] = include_bytes!("../assets/propellers/source/APC_PER3_9x45MR_v2022.dat");
+const PER3: &[u8] = include_bytes!("../../assets/propellers/source/APC_PER3_9x45MR_v2022.dat");
 
 fn table() -> PropellerTable {
     parse_per3(PER3, "APC_PER3_9x45MR_v2022.dat").unwrap()

@@ -6,7 +6,7 @@
 //! 1 rad/s has a local error of order (w dt)^5 ~ 1e-15, so over 10 s (1e4
 //! steps) the drift stays near 1e-11 relative; we allow 1e-9.
 
-mod common;
+use crate::common;
 
 use common::*;
 use glam::DVec3;

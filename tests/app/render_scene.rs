@@ -7,9 +7,8 @@
 //!
 //! Tolerances: lavapipe rasterises exactly, so a projected point lands on its
 //! pixel; a 3 px search radius covers the 6 mm shaft's width at this zoom.
-#![cfg(all(feature = "viewer", not(target_arch = "wasm32")))]
 
-mod gpu;
+use crate::gpu;
 
 use glam::Vec3;
 use tiltlab::app::camera::OrbitCamera;

@@ -1,5 +1,6 @@
 //! The `tiltlab` binary as a user runs it: CSV layout, determinism, errors.
-#![cfg(feature = "cli")]
+//! (Built only with the `cli` feature: `required-features` in Cargo.toml.)
+#![allow(clippy::unwrap_used)]
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -93,7 +94,11 @@ fn errors_are_one_line_naming_file_and_key() {
     let bad = tmp("bad.toml");
     std::fs::write(
         &bad,
-        include_str!("../scenarios/issue_example.toml").replacen("mass_kg = 1.5", "mass_kg = 0", 1),
+        include_str!("../../scenarios/issue_example.toml").replacen(
+            "mass_kg = 1.5",
+            "mass_kg = 0",
+            1,
+        ),
     )
     .unwrap();
     let out = bin()

@@ -2,9 +2,8 @@
 //! way a user (or a screen reader) does reaches the physics on the next step,
 //! the preset buttons switch configurations, and the rendered app shows the
 //! 3D view's thrust arrows.
-#![cfg(all(feature = "viewer", not(target_arch = "wasm32")))]
 
-mod gpu;
+use crate::gpu;
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;

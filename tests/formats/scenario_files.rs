@@ -6,7 +6,7 @@ use tiltlab::physics::presets::Preset;
 use tiltlab::physics::run::Scenario;
 use tiltlab::studies::experiments::{self, Experiment};
 
-const EXAMPLE: &str = include_str!("../scenarios/issue_example.toml");
+const EXAMPLE: &str = include_str!("../../scenarios/issue_example.toml");
 
 fn parse(text: &str) -> Result<Scenario, String> {
     ScenarioFile::from_toml(text)
@@ -143,8 +143,10 @@ fn bad_values_name_their_key() {
         "environment.air_density_kg_m3",
     );
     // Empty motor list and thousands of motors.
-    let no_motors: String = EXAMPLE.split("[[motors]]").next().unwrap().to_owned()
-        + "motors = []\n[run]\nduration_s = 1.0\nbase_rpm = \"trim\"\n";
+    let no_motors = format!(
+        "{}motors = []\n[run]\nduration_s = 1.0\nbase_rpm = \"trim\"\n",
+        EXAMPLE.split("[[motors]]").next().unwrap()
+    );
     rejected(&no_motors, "motors");
     let head = EXAMPLE.split("[[motors]]").next().unwrap();
     let many = format!(
@@ -173,19 +175,18 @@ fn printed_scenarios_read_back_identically() {
     for p in Preset::ALL {
         for e in Experiment::ALL {
             let sc = experiments::scenario(p, e, &prop);
-            let text = tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml();
+            let text = ScenarioFile::from_scenario(&sc).to_toml();
             let back = parse(&text).unwrap_or_else(|err| panic!("{p:?} {e:?}: {err}\n{text}"));
             assert_eq!(back, sc, "{p:?} {e:?}");
         }
     }
     let sc = parse(EXAMPLE).unwrap();
-    let back =
-        parse(&tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml()).unwrap();
+    let back = parse(&ScenarioFile::from_scenario(&sc).to_toml()).unwrap();
     assert_eq!(back.vehicle, sc.vehicle);
     assert_eq!(back.run, sc.run);
 }
 
-const CONTROLLED: &str = include_str!("../scenarios/vtail_controlled.toml");
+const CONTROLLED: &str = include_str!("../../scenarios/vtail_controlled.toml");
 
 #[test]
 fn the_controlled_vtail_example_flies_its_setpoints() {
@@ -214,8 +215,7 @@ fn the_controlled_vtail_example_flies_its_setpoints() {
     let climb = at(5.5).position_nav_m.z - records.last().unwrap().state.position_nav_m.z;
     assert!((climb - 2.0).abs() < 0.2, "climb {climb}");
     // Printed and read back, the controller and setpoints survive.
-    let back =
-        parse(&tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml()).unwrap();
+    let back = parse(&ScenarioFile::from_scenario(&sc).to_toml()).unwrap();
     assert_eq!(back.controller, sc.controller);
     assert_eq!(back.run, sc.run);
 }

@@ -1,7 +1,6 @@
 //! Sharing and keeping work: the URL fragment restores a configuration, a
 //! malformed link is refused by name and changes nothing, a scenario file
 //! opens in the app; the fragment and the embedding API's JSON are fuzzed.
-#![cfg(all(feature = "viewer", feature = "cli"))]
 
 use proptest::prelude::*;
 use tiltlab::app::config::LiveConfig;
@@ -56,7 +55,7 @@ fn a_scenario_file_opens_in_the_app() {
     let config = LiveConfig::from_scenario(&sc).unwrap();
     assert_eq!(config.preset, "dihedral");
     let hexa = tiltlab::formats::scenario::ScenarioFile::from_toml(include_str!(
-        "../scenarios/issue_example.toml"
+        "../../scenarios/issue_example.toml"
     ))
     .unwrap()
     .to_scenario(None)

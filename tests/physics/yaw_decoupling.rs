@@ -4,7 +4,7 @@
 //! gravity) and changes only the drag-torque yaw; the run must therefore stay
 //! at zero roll and pitch to rounding (1e-12 rad) while it yaws.
 
-mod common;
+use crate::common;
 
 use common::*;
 use tiltlab::physics::presets::Preset;

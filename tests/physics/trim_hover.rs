@@ -3,7 +3,7 @@
 //! (about 1e-15 N on 10 N), so any drift is integration round-off: far below
 //! the 1e-6 m the issue allows over 1 s.
 
-mod common;
+use crate::common;
 
 use common::*;
 use tiltlab::physics::presets::Preset;

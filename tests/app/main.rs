@@ -1,0 +1,18 @@
+//! The app (feature `viewer`, `required-features` in Cargo.toml): live
+//! simulation, shaders, offscreen rendering and the whole UI headless, and
+//! sharing; one test binary.
+#![allow(clippy::unwrap_used)]
+
+#[cfg(not(target_arch = "wasm32"))]
+mod gpu;
+
+#[cfg(not(target_arch = "wasm32"))]
+mod app_ui;
+mod live_sim;
+#[cfg(not(target_arch = "wasm32"))]
+mod render_scene;
+#[cfg(not(target_arch = "wasm32"))]
+mod shaders;
+// Also runs the `tiltlab` binary.
+#[cfg(feature = "cli")]
+mod share;

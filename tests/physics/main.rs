@@ -1,0 +1,18 @@
+//! The flight model's laws and the paper's claims, one test binary (the
+//! physics core only: no viewer, no CLI).
+#![allow(clippy::unwrap_used)]
+
+mod common;
+
+mod angular_momentum;
+mod controller;
+mod effectiveness;
+mod long_run;
+mod mirror_symmetry;
+mod options;
+mod paper_claims;
+mod presets;
+mod propeller_data;
+mod rk4_convergence;
+mod trim_hover;
+mod yaw_decoupling;
