@@ -15,13 +15,6 @@ pub mod physics;
 pub mod studies;
 
 #[cfg(feature = "viewer")]
-// Lints of the app are fixed with its restructure.
-#[allow(
-    unused_qualifications,
-    clippy::let_underscore_must_use,
-    clippy::let_underscore_untyped,
-    clippy::implicit_clone
-)]
 pub mod app;
 
 #[cfg(all(feature = "viewer", target_arch = "wasm32"))]

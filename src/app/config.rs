@@ -99,6 +99,19 @@ impl<'de> Deserialize<'de> for OptionsConfig {
     }
 }
 
+/// A preset, or `custom` (a configuration of no preset), as `setConfig` takes it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PresetChoice {
+    Preset(Preset),
+    Custom,
+}
+
+impl<'de> Deserialize<'de> for PresetChoice {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Ok(preset_or_custom::deserialize(d)?.map_or(Self::Custom, Self::Preset))
+    }
+}
+
 /// `preset` in JSON: a preset's key, or `"custom"` for none.
 mod preset_or_custom {
     use serde::{Deserialize, Deserializer, Serializer};
@@ -109,13 +122,6 @@ mod preset_or_custom {
 
     pub fn serialize<S: Serializer>(p: &Option<Preset>, s: S) -> Result<S::Ok, S::Error> {
         s.serialize_str(p.map_or(CUSTOM, Preset::key))
-    }
-
-    /// For an optional field: present is `Some`.
-    pub fn deserialize_some<'de, D: Deserializer<'de>>(
-        d: D,
-    ) -> Result<Option<Option<Preset>>, D::Error> {
-        deserialize(d).map(Some)
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Preset>, D::Error> {
@@ -279,8 +285,7 @@ impl LiveConfig {
 #[serde(deny_unknown_fields)]
 pub struct ConfigPatch {
     /// A preset's key (its tilts and spins), or `"custom"` (no change).
-    #[serde(default, deserialize_with = "preset_or_custom::deserialize_some")]
-    pub preset: Option<Option<Preset>>,
+    pub preset: Option<PresetChoice>,
     /// Per-motor `[beta_x, beta_y]`, deg.
     pub tilt_deg: Option<Vec<[f64; 2]>>,
     /// Per-motor speed commands, rpm.
@@ -331,7 +336,7 @@ impl ConfigPatch {
                 Err(format!("{field}: needs {n} values, got {len}"))
             }
         };
-        if let Some(Some(preset)) = self.preset {
+        if let Some(PresetChoice::Preset(preset)) = self.preset {
             config.apply_preset(preset);
         }
         if let Some(t) = &self.tilt_deg {

@@ -8,6 +8,7 @@ mod gpu;
 
 #[cfg(not(target_arch = "wasm32"))]
 mod app_ui;
+mod first_use;
 mod live_sim;
 #[cfg(not(target_arch = "wasm32"))]
 mod render_scene;

@@ -116,7 +116,7 @@ proptest! {
 #[test]
 fn share_links_from_the_previous_build_still_open() {
     use tiltlab::physics::presets::Preset;
-    let links: Vec<&str> = include_str!("data/share_links_v1.txt").lines().collect();
+    let links: Vec<&str> = include_str!("../data/share_links_v1.txt").lines().collect();
     assert_eq!(links.len(), 4);
     for (link, preset) in links.iter().zip(Preset::ALL) {
         let c = LiveConfig::from_fragment(link).unwrap().unwrap();
@@ -140,7 +140,7 @@ fn share_links_from_the_previous_build_still_open() {
 /// The options object is one flat JSON object whose unknown keys are refused by name.
 #[test]
 fn unknown_option_keys_are_refused_by_name() {
-    let mut c = LiveConfig::preset(tiltlab::physics::presets::Preset::VTail);
+    let mut c = LiveConfig::preset(Preset::VTail);
     c.options.model.drag_linear_n_per_m_s = 0.5;
     let json = serde_json::to_string(&c).unwrap();
     assert!(

@@ -7,6 +7,7 @@ mod common;
 mod angular_momentum;
 mod controller;
 mod effectiveness;
+mod layers;
 mod long_run;
 mod mirror_symmetry;
 mod options;

@@ -10,7 +10,7 @@ mod manoeuvre;
 use crate::app::config::LiveConfig;
 use crate::physics::control::{Controller, Gains, Sticks};
 use crate::physics::presets::Preset;
-use crate::physics::{Environment, ModelError, MotorOutput, State, Vehicle};
+use crate::physics::{Environment, MotorOutput, State, Vehicle};
 
 pub use api::PeakReport;
 pub use flight::{Flight, Sample, DT_S, HISTORY_S, SAMPLE_EVERY_STEPS};
@@ -376,9 +376,11 @@ impl LiveSim {
     pub fn step_once(&mut self) {
         self.fill_inputs(true);
         for g in &mut self.ghosts {
-            // A ghost that diverges keeps the reason in `stopped` (shown in
-            // its row and in getState()); the main run goes on.
-            let _: Result<(), ModelError> = g.flight.step();
+            if let Err(e) = g.flight.step() {
+                // The ghost stops; the reason stays in `stopped` (shown in its
+                // row and in getState()) and the main run goes on.
+                debug_assert_eq!(g.flight.stopped, Some(e.to_string()));
+            }
         }
         if let Err(e) = self.main.step() {
             self.main.stopped = None;

@@ -68,7 +68,7 @@ impl FlightPanel {
             if ui.radio(!stab, "direct motor commands").clicked() && stab {
                 // Turning the controller off cannot fail: the sliders take over.
                 if let Err(e) = live.set_stabilised(false) {
-                    live.notice = Some(e.to_string());
+                    live.notice = Some(e);
                 }
             }
             if ui

@@ -107,7 +107,7 @@ pub fn preset_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
                     Err(e) => format!("{label}: no trim ({e})"),
                 });
             }
-            Err(e) => live.notice = Some(e.to_string()),
+            Err(e) => live.notice = Some(e),
         }
     }
 }
@@ -184,7 +184,9 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
                     )
                     .changed();
                 if moved {
-                    offsets.iter_mut().for_each(|o| *o += all - all_before);
+                    for o in &mut offsets {
+                        *o += all - all_before;
+                    }
                 }
                 for (i, o) in offsets.iter_mut().enumerate() {
                     moved |= ui
@@ -323,7 +325,7 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     if changed {
         config.classify();
         if let Err(e) = live.set_config(config) {
-            live.notice = Some(e.to_string());
+            live.notice = Some(e);
         }
     }
 }

@@ -73,7 +73,7 @@ impl SceneRenderer {
                     entry_point: Some("vs_main"),
                     compilation_options: Default::default(),
                     buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<Vertex>() as u64,
+                        array_stride: size_of::<Vertex>() as u64,
                         step_mode: wgpu::VertexStepMode::Vertex,
                         attributes: &attributes,
                     })],
@@ -140,7 +140,7 @@ impl SceneRenderer {
     fn vertex_buffer(device: &wgpu::Device, vertices: u64) -> wgpu::Buffer {
         device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("tiltlab vertices"),
-            size: vertices * std::mem::size_of::<Vertex>() as u64,
+            size: vertices * size_of::<Vertex>() as u64,
             usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         })
@@ -170,7 +170,7 @@ impl SceneRenderer {
             0,
             bytemuck::cast_slice(&mesh.triangles),
         );
-        let line_offset = (mesh.triangles.len() * std::mem::size_of::<Vertex>()) as u64;
+        let line_offset = (mesh.triangles.len() * size_of::<Vertex>()) as u64;
         queue.write_buffer(
             &self.vertex_buffer,
             line_offset,

@@ -2,7 +2,6 @@
 //! paper's comparison, live) and gives back what it changed; free flight
 //! stops before it runs away; a preset trims and says so; the motor
 //! sliders read from trim.
-#![cfg(feature = "viewer")]
 
 use tiltlab::app::live::{LiveSim, MAX_DISTANCE_M, WATCH_AFTER_INPUT_S};
 use tiltlab::physics::presets::{Preset, VTAIL_YAW_MASS_KG};
