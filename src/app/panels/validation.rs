@@ -78,7 +78,7 @@ impl ValidationPanel {
         Ok(())
     }
 
-    /// Replays the loaded log through the current vehicle (physics::replay).
+    /// Replays the loaded log through the current vehicle (studies::replay).
     pub fn run(&mut self, live: &LiveSim) {
         use crate::physics::run::{BaseRpm, RunSpec, Scenario};
         use crate::studies::replay::{self, Corrections};
