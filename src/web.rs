@@ -68,7 +68,7 @@ impl WebHandle {
         let mut app = self.app()?;
         let result = app.live.apply_patch_json(json);
         app.request_repaint();
-        result.map_err(|e| JsValue::from_str(&e))
+        result.map_err(|e| JsValue::from_str(&e.to_string()))
     }
 
     /// Opens a share link's fragment (the page calls this on `hashchange`, so
@@ -111,7 +111,9 @@ impl WebHandle {
     #[wasm_bindgen(js_name = scenarioToml)]
     pub fn scenario_toml(&self) -> Result<String, JsValue> {
         let app = self.app()?;
-        app.live.scenario_toml().map_err(|e| JsValue::from_str(&e))
+        app.live
+            .scenario_toml()
+            .map_err(|e| JsValue::from_str(&e.to_string()))
     }
 
     /// `window.tiltlab.controls()` as a JSON string: every control of the

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::app::error::AppError;
 use crate::physics::presets::{
     Preset, ARM_M, INERTIA_KG_M2, MASS_KG, MOTOR_LAYOUT, ROTOR_INERTIA_KG_M2,
 };
@@ -313,27 +314,26 @@ pub struct ConfigPatch {
 
 impl ConfigPatch {
     /// Parses JSON, naming the field of any error.
-    pub fn from_json(text: &str) -> Result<Self, String> {
+    pub fn from_json(text: &str) -> Result<Self, AppError> {
         let mut de = serde_json::Deserializer::from_str(text);
         serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
-            let inner = e.into_inner();
-            if path == "." {
-                format!("config: {inner}")
-            } else {
-                format!("{path}: {inner}")
-            }
+            let field = if path == "." { "config".into() } else { path };
+            AppError::field(field, e.into_inner().to_string())
         })
     }
 
     /// Applies the configuration part to `config` (a copy is checked by the caller).
-    pub fn apply_to(&self, config: &mut LiveConfig) -> Result<(), String> {
+    pub fn apply_to(&self, config: &mut LiveConfig) -> Result<(), AppError> {
         let n = config.motors.len();
         let check_len = |field: &str, len: usize| {
             if len == n {
                 Ok(())
             } else {
-                Err(format!("{field}: needs {n} values, got {len}"))
+                Err(AppError::field(
+                    field,
+                    format!("needs {n} values, got {len}"),
+                ))
             }
         };
         if let Some(PresetChoice::Preset(preset)) = self.preset {
@@ -358,7 +358,10 @@ impl ConfigPatch {
             check_len("rpm", r.len())?;
             for (k, x) in r.iter().enumerate() {
                 if !x.is_finite() || *x < 0.0 || *x > 100_000.0 {
-                    return Err(format!("rpm[{k}]: must be within 0..100000, got {x}"));
+                    return Err(AppError::field(
+                        format!("rpm[{k}]"),
+                        format!("must be within 0..100000, got {x}"),
+                    ));
                 }
             }
             config.set_rpm_commands(r);
@@ -374,14 +377,17 @@ impl ConfigPatch {
         }
         if let Some(o) = &self.options {
             config.options = o.clone();
-            config.to_environment().map_err(|e| e.to_string())?;
+            config.to_environment()?;
         }
         if self.tilt_deg.is_some() || self.spin.is_some() {
             config.classify();
         }
         if let Some(t) = self.time_scale {
             if !(0.1..=4.0).contains(&t) {
-                return Err(format!("time_scale: must be within 0.1..4, got {t}"));
+                return Err(AppError::field(
+                    "time_scale",
+                    format!("must be within 0.1..4, got {t}"),
+                ));
             }
         }
         Ok(())
@@ -391,21 +397,25 @@ impl ConfigPatch {
 impl LiveConfig {
     /// A configuration from a scenario file, when the app can fly it
     /// (four motors on the paper's layout, any tilts, spins and speeds).
-    pub fn from_scenario(sc: &crate::physics::run::Scenario) -> Result<LiveConfig, String> {
+    pub fn from_scenario(sc: &crate::physics::run::Scenario) -> Result<LiveConfig, AppError> {
         let v = &sc.vehicle;
         if v.motors.len() != MOTOR_LAYOUT.len() {
-            return Err(format!(
-                "scenario: the app flies {} motors on the paper's layout, this one has {}",
-                MOTOR_LAYOUT.len(),
-                v.motors.len()
+            return Err(AppError::field(
+                "motors",
+                format!(
+                    "the app flies {} motors on the paper's layout, this one has {}",
+                    MOTOR_LAYOUT.len(),
+                    v.motors.len()
+                ),
             ));
         }
         let arm = v.motors[0].position_body_m.x.abs();
         for (i, (m, (p, _))) in v.motors.iter().zip(MOTOR_LAYOUT.iter()).enumerate() {
             let want = glam::DVec3::new(p[0] * arm, p[1] * arm, 0.0);
             if (m.position_body_m - want).length() > 1e-9 {
-                return Err(format!(
-                    "motors[{i}].position_m: the app needs the paper's square layout (arm {arm} m)"
+                return Err(AppError::field(
+                    format!("motors[{i}].position_m"),
+                    format!("the app needs the paper's square layout (arm {arm} m)"),
                 ));
             }
         }
@@ -425,12 +435,12 @@ impl LiveConfig {
             crate::physics::run::BaseRpm::Values(r) => config.set_rpm_commands(r),
             crate::physics::run::BaseRpm::Trim => {
                 let t = crate::physics::trim::trim(v, &sc.environment)
-                    .map_err(|e| format!("run.base_rpm = \"trim\", but {e}"))?;
+                    .map_err(|e| AppError::field("run.base_rpm", format!("\"trim\", but {e}")))?;
                 config.set_rpm_commands(&t.rpm);
             }
         }
         config.classify();
-        config.to_vehicle().map_err(|e| e.to_string())?;
+        config.to_vehicle()?;
         Ok(config)
     }
 }

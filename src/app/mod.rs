@@ -5,6 +5,7 @@
 //! physics core through [`live::LiveSim`].
 
 pub mod config;
+pub mod error;
 pub mod frame_history;
 pub mod live;
 pub mod panels;
@@ -20,6 +21,7 @@ use egui::RichText;
 use crate::physics::presets::Preset;
 use crate::physics::Scenario;
 use config::LiveConfig;
+use error::AppError;
 use frame_history::{FrameHistory, FrameStats};
 use live::LiveSim;
 use panels::flight::FlightPanel;
@@ -54,7 +56,7 @@ impl Default for AppOptions {
 }
 
 /// Files dropped on the window and read so far: (name, contents or error).
-pub type DroppedFiles = Arc<std::sync::Mutex<Vec<(String, Result<Vec<u8>, String>)>>>;
+pub type DroppedFiles = Arc<std::sync::Mutex<Vec<(String, Result<Vec<u8>, AppError>)>>>;
 
 /// What is saved between sessions.
 #[derive(serde::Serialize, serde::Deserialize)]
@@ -72,14 +74,14 @@ pub enum Action {
     /// say why `source` could not be read.
     OpenScenario {
         source: String,
-        scenario: Box<Result<Scenario, String>>,
+        scenario: Box<Result<Scenario, AppError>>,
     },
     /// Offer a file for download (browser) or write it (native).
     Download { name: String, text: String },
     /// Copy the share link to the clipboard.
     CopyShareLink,
-    /// Show a notice.
-    Notice(String),
+    /// Show why something was refused.
+    Notice(AppError),
 }
 
 /// The Tiltlab app.
@@ -174,12 +176,12 @@ impl TiltlabApp {
     pub fn open_scenario_text(&mut self, name: &str, text: &str) {
         let scenario = crate::formats::scenario::ScenarioFile::from_toml(text)
             .and_then(|f| f.to_scenario(None))
-            .map_err(|e| e.to_string());
+            .map_err(AppError::from);
         self.open_scenario(name, scenario);
     }
 
     /// Opens a scenario (from a file, a paste or a PX4 import) as the configuration.
-    pub fn open_scenario(&mut self, source: &str, scenario: Result<Scenario, String>) {
+    pub fn open_scenario(&mut self, source: &str, scenario: Result<Scenario, AppError>) {
         let config = scenario.and_then(|sc| LiveConfig::from_scenario(&sc));
         self.open_config(source, config);
     }
@@ -189,7 +191,7 @@ impl TiltlabApp {
     /// with the time scale, the controller gains and the compared
     /// configurations kept; refused with a notice naming `source`, keeping
     /// the current one.
-    pub fn open_config(&mut self, source: &str, config: Result<LiveConfig, String>) {
+    pub fn open_config(&mut self, source: &str, config: Result<LiveConfig, AppError>) {
         if let Err(e) = config.and_then(|c| self.live.open(c)) {
             self.live.notice = Some(format!("{source}: {e}; kept the current configuration"));
         }
@@ -256,13 +258,14 @@ impl TiltlabApp {
             match action {
                 Action::OpenScenario { source, scenario } => self.open_scenario(&source, *scenario),
                 Action::Download { name, text } => {
-                    self.live.notice = Some(platform::download(&name, &text).unwrap_or_else(|e| e));
+                    self.live.notice =
+                        Some(platform::download(&name, &text).unwrap_or_else(|e| e.to_string()));
                 }
                 Action::CopyShareLink => {
                     ctx.copy_text(self.share_link());
                     self.live.notice = Some("share link copied".into());
                 }
-                Action::Notice(n) => self.live.notice = Some(n),
+                Action::Notice(n) => self.live.notice = Some(n.to_string()),
             }
         }
     }
@@ -284,11 +287,12 @@ impl TiltlabApp {
             .map(|mut v| std::mem::take(&mut *v))
             .unwrap_or_default();
         for (name, bytes) in ready {
-            match bytes.and_then(|b| String::from_utf8(b).map_err(|_| "not UTF-8 text".to_owned()))
-            {
+            match bytes.and_then(|b| {
+                String::from_utf8(b).map_err(|_| AppError::Platform("not UTF-8 text".into()))
+            }) {
                 Ok(text) if name.to_ascii_lowercase().ends_with(".csv") => {
                     if let Err(e) = self.validation.open_csv(&name, &text) {
-                        self.live.notice = Some(e);
+                        self.live.notice = Some(e.to_string());
                     }
                 }
                 Ok(text) => self.open_scenario_text(&name, &text),
@@ -313,7 +317,7 @@ impl TiltlabApp {
         let fragment = self.live.config.to_fragment();
         if self.shared_fragment.as_deref() != Some(fragment.as_str()) {
             if let Err(e) = platform::write_fragment(&fragment) {
-                self.live.notice = Some(e);
+                self.live.notice = Some(e.to_string());
             }
             self.shared_fragment = Some(fragment);
         }

@@ -2,6 +2,7 @@
 //! (`#config=` and the percent-encoded JSON of [`LiveConfig`]).
 
 use crate::app::config::LiveConfig;
+use crate::app::error::AppError;
 
 /// Longest share fragment accepted, bytes.
 pub const MAX_FRAGMENT_BYTES: usize = 16 * 1024;
@@ -18,7 +19,12 @@ fn percent_encode(s: &str) -> String {
     out
 }
 
-fn percent_decode(s: &str) -> Result<String, String> {
+/// An error in a share link (`share link: ...`).
+fn link_error(message: impl Into<String>) -> AppError {
+    AppError::field("share link", message)
+}
+
+fn percent_decode(s: &str) -> Result<String, AppError> {
     let bytes = s.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -26,12 +32,12 @@ fn percent_decode(s: &str) -> Result<String, String> {
         if bytes[i] == b'%' {
             let hex = bytes
                 .get(i + 1..i + 3)
-                .ok_or_else(|| format!("share link: cut-off escape at byte {i}"))?;
+                .ok_or_else(|| link_error(format!("cut-off escape at byte {i}")))?;
             let hex = std::str::from_utf8(hex)
-                .map_err(|_| format!("share link: bad escape at byte {i}"))?;
+                .map_err(|_| link_error(format!("bad escape at byte {i}")))?;
             out.push(
                 u8::from_str_radix(hex, 16)
-                    .map_err(|_| format!("share link: bad escape `%{hex}` at byte {i}"))?,
+                    .map_err(|_| link_error(format!("bad escape `%{hex}` at byte {i}")))?,
             );
             i += 3;
         } else {
@@ -39,7 +45,7 @@ fn percent_decode(s: &str) -> Result<String, String> {
             i += 1;
         }
     }
-    String::from_utf8(out).map_err(|_| "share link: not UTF-8 text".to_owned())
+    String::from_utf8(out).map_err(|_| link_error("not UTF-8 text"))
 }
 
 impl LiveConfig {
@@ -51,32 +57,32 @@ impl LiveConfig {
 
     /// Reads a URL fragment (with or without `#`). `Ok(None)` when it holds no
     /// configuration; an error names what is wrong, and nothing is applied.
-    pub fn from_fragment(fragment: &str) -> Result<Option<LiveConfig>, String> {
+    pub fn from_fragment(fragment: &str) -> Result<Option<LiveConfig>, AppError> {
         let f = fragment.strip_prefix('#').unwrap_or(fragment);
         if f.is_empty() {
             return Ok(None);
         }
         if f.len() > MAX_FRAGMENT_BYTES {
-            return Err(format!(
-                "share link: longer than {MAX_FRAGMENT_BYTES} bytes"
-            ));
+            return Err(link_error(format!(
+                "longer than {MAX_FRAGMENT_BYTES} bytes"
+            )));
         }
         let Some(encoded) = f.strip_prefix("config=") else {
-            return Err("share link: expected `#config=...`".into());
+            return Err(link_error("expected `#config=...`"));
         };
         let json = percent_decode(encoded)?;
         let mut de = serde_json::Deserializer::from_str(&json);
         let config: LiveConfig = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
-            format!(
-                "share link: {}: {}",
+            link_error(format!(
+                "{}: {}",
                 if path == "." { "config".into() } else { path },
                 e.into_inner()
-            )
+            ))
         })?;
         config
             .to_vehicle()
-            .map_err(|e| format!("share link: {e}"))?;
+            .map_err(|e| AppError::from(e).context("share link"))?;
         Ok(Some(config))
     }
 }

@@ -45,9 +45,10 @@ fn a_manoeuvre_ends_3_s_after_its_input_with_the_papers_comparison() {
     for p in &r.presets {
         let (records, _) = experiments::run(p.preset, e, &prop).unwrap();
         let cli = manoeuvre_peak_rate(e, &records);
-        assert_eq!(p.peak_rate_rad_s, Ok(cli), "{:?}", p.preset);
+        assert_eq!(p.peak_rate_rad_s, Some(cli), "{:?}", p.preset);
+        assert_eq!(p.failed, None);
     }
-    assert_eq!(Ok(r.peak_rate_rad_s), r.presets[2].peak_rate_rad_s);
+    assert_eq!(Some(r.peak_rate_rad_s), r.presets[2].peak_rate_rad_s);
     let ratio = r.ratio_to_normal().unwrap();
     let paper = experiments::PaperRatios::from_peaks(|p, e| {
         manoeuvre_peak_rate(e, &experiments::run(p, e, &prop).unwrap().0)

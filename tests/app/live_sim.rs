@@ -87,7 +87,7 @@ fn set_config_changes_tilts_and_refuses_bad_input_without_losing_the_config() {
         (r#"{"time_scale": 40}"#, "time_scale"),
         ("not json", "config"),
     ] {
-        let err = live.apply_patch_json(json).unwrap_err();
+        let err = live.apply_patch_json(json).unwrap_err().to_string();
         assert!(err.contains(field), "{json}: `{err}` does not name {field}");
         assert_eq!(live.config, before, "{json} changed the configuration");
     }
@@ -223,7 +223,8 @@ fn stabilised_flight_follows_the_sticks_and_levels_when_they_are_released() {
     // Bad sticks are refused by name; the flight goes on.
     let err = live
         .apply_patch_json(r#"{"sticks": [2, 0, 0, 0]}"#)
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
     assert!(err.starts_with("sticks[0]"), "{err}");
     // A geometry the controller cannot fly (all spins the same) turns it off with a notice.
     let mut config = live.config.clone();
@@ -257,7 +258,8 @@ fn compare_through_the_embedding_api() {
     assert_eq!(labels, ["Normal", "Dihedral"]);
     let e = live
         .apply_patch_json(r#"{"compare": ["normal", "hexa"]}"#)
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("compare[1]: unknown preset"), "{e}");
     assert_eq!(live.ghosts.len(), 2, "a refused patch keeps the ghosts");
     live.apply_patch_json(r#"{"compare": []}"#).unwrap();

@@ -35,7 +35,7 @@ fn malformed_links_are_refused_by_name() {
         (good.replace("%22cw%22", "%22up%22"), "spin"),
         (format!("#config={}", "A".repeat(20000)), "longer"),
     ] {
-        let err = LiveConfig::from_fragment(&frag).unwrap_err();
+        let err = LiveConfig::from_fragment(&frag).unwrap_err().to_string();
         assert!(err.contains(needle), "{frag:.60}: `{err}` lacks `{needle}`");
     }
 }
@@ -64,7 +64,8 @@ fn a_scenario_file_opens_in_the_app() {
     six.vehicle.motors.push(six.vehicle.motors[0].clone());
     assert!(LiveConfig::from_scenario(&six)
         .unwrap_err()
-        .contains("motors"));
+        .to_string()
+        .starts_with("motors: the app flies 4 motors"));
 }
 
 fn cases() -> u32 {
@@ -80,7 +81,7 @@ proptest! {
     #[test]
     fn fragments_never_panic(s in ".{0,300}") {
         if let Err(e) = LiveConfig::from_fragment(&s) {
-            prop_assert!(e.starts_with("share link"));
+            prop_assert!(e.to_string().starts_with("share link"), "{e}");
         }
     }
 
@@ -103,7 +104,7 @@ proptest! {
         match live.apply_patch_json(&json) {
             Ok(()) => prop_assert!(live.vehicle().validate().is_ok()),
             Err(e) => {
-                prop_assert!(e.contains(':'), "{e}");
+                prop_assert!(e.to_string().contains(':'), "{e}");
                 prop_assert_eq!(&live.config, &before);
             }
         }
@@ -147,9 +148,13 @@ fn unknown_option_keys_are_refused_by_name() {
         json.contains("\"options\":{\"motor_time_constant_s\":0.0,\"drag_linear_n_per_m_s\":0.5")
     );
     let bad = json.replace("\"drag_linear_n_per_m_s\"", "\"drag_lineer\"");
-    let e = LiveConfig::from_fragment(&format!("config={}", bad.replace('"', "%22"))).unwrap_err();
+    let e = LiveConfig::from_fragment(&format!("config={}", bad.replace('"', "%22")))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("options") && e.contains("drag_lineer"), "{e}");
     let bad = json.replace("\"wind_nav_m_s\":[0.0,0.0,0.0]", "\"wind_nav_m_s\":3");
-    let e = LiveConfig::from_fragment(&format!("config={}", bad.replace('"', "%22"))).unwrap_err();
+    let e = LiveConfig::from_fragment(&format!("config={}", bad.replace('"', "%22")))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("wind_nav_m_s"), "{e}");
 }

@@ -71,7 +71,7 @@ test('a manoeuvre ends with a result card that holds the native figures', async 
   assert.equal(r.axis, 'yaw');
   const csvDir = fs.mkdtempSync(path.join(os.tmpdir(), 'tiltlab-paper-'));
   const native = JSON.parse(execFileSync(path.join(cargoTarget, 'debug/tiltlab'), ['paper', '--json', '--out', csvDir]).toString());
-  const peaks = Object.fromEntries(r.presets.map((p) => [p.preset, p.peak_rate_rad_s.Ok]));
+  const peaks = Object.fromEntries(r.presets.map((p) => [p.preset, p.peak_rate_rad_s]));
   // The same manoeuvre on each preset from its own trim, as the CLI flies it
   // (both are the same f64 computation; 1e-9 allows for the printing).
   const ratio = peaks.vtail / peaks.normal;

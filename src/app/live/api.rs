@@ -4,6 +4,7 @@
 use serde::Serialize;
 
 use crate::app::config::ConfigPatch;
+use crate::app::error::AppError;
 use crate::app::live::{LiveSim, ManoeuvreResult, DT_S, MAX_GHOSTS};
 use crate::physics::control::Sticks;
 use crate::physics::run::{BaseRpm, RunSpec, Scenario};
@@ -181,7 +182,7 @@ impl LiveSim {
     }
 
     /// Applies a JSON patch (the embedding API), atomically.
-    pub fn apply_patch_json(&mut self, json: &str) -> Result<(), String> {
+    pub fn apply_patch_json(&mut self, json: &str) -> Result<(), AppError> {
         let patch = ConfigPatch::from_json(json)?;
         let mut config = self.config.clone();
         patch.apply_to(&mut config)?;
@@ -189,7 +190,10 @@ impl LiveSim {
             Some(st) => {
                 for (k, v) in st.iter().enumerate() {
                     if !(v.is_finite() && (-1.0..=1.0).contains(v)) {
-                        return Err(format!("sticks[{k}]: must be within -1..=1, got {v}"));
+                        return Err(AppError::field(
+                            format!("sticks[{k}]"),
+                            format!("must be within -1..=1, got {v}"),
+                        ));
                     }
                 }
                 Some(Sticks {
@@ -203,9 +207,9 @@ impl LiveSim {
         };
         if let Some(presets) = &patch.compare {
             if presets.len() > MAX_GHOSTS {
-                return Err(format!(
-                    "compare: at most {MAX_GHOSTS} presets, got {}",
-                    presets.len()
+                return Err(AppError::field(
+                    "compare",
+                    format!("at most {MAX_GHOSTS} presets, got {}", presets.len()),
                 ));
             }
         }
@@ -242,7 +246,7 @@ impl LiveSim {
     }
 
     /// The current configuration as a scenario file (10 s at the current commands).
-    pub fn scenario_toml(&self) -> Result<String, String> {
+    pub fn scenario_toml(&self) -> Result<String, AppError> {
         let sc = Scenario {
             name: format!("tiltlab-{}", self.config.preset_key()),
             vehicle: self.vehicle().clone(),
@@ -258,8 +262,7 @@ impl LiveSim {
         let text = crate::formats::scenario::ScenarioFile::from_scenario(&sc).to_toml();
         // Check it reads back before offering it.
         crate::formats::scenario::ScenarioFile::from_toml(&text)
-            .and_then(|f| f.to_scenario(None))
-            .map_err(|e| e.to_string())?;
+            .and_then(|f| f.to_scenario(None))?;
         Ok(text)
     }
 }

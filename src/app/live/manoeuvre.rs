@@ -59,8 +59,10 @@ pub struct ManoeuvreResult {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PresetPeak {
     pub preset: Preset,
-    /// The peak rate, rad/s, or why it could not be flown.
-    pub peak_rate_rad_s: Result<f64, String>,
+    /// The peak rate, rad/s (None when it could not be flown).
+    pub peak_rate_rad_s: Option<f64>,
+    /// Why it could not be flown.
+    pub failed: Option<String>,
 }
 
 impl ManoeuvreResult {
@@ -68,21 +70,33 @@ impl ManoeuvreResult {
     pub fn ratio_to_normal(&self) -> Option<f64> {
         self.presets
             .iter()
-            .find_map(|p| match (p.preset, &p.peak_rate_rad_s) {
-                (Preset::Normal, Ok(n)) if *n > 0.0 => Some(self.peak_rate_rad_s / n),
+            .find_map(|p| match (p.preset, p.peak_rate_rad_s) {
+                (Preset::Normal, Some(n)) if n > 0.0 => Some(self.peak_rate_rad_s / n),
                 _ => None,
             })
     }
 }
 
 /// The peak of `experiment` on `preset` from its own trim, as the CLI flies it.
-fn preset_peak(preset: Preset, experiment: Experiment) -> Result<f64, String> {
+fn preset_peak(preset: Preset, experiment: Experiment) -> PresetPeak {
     let prop = crate::formats::propeller_csv::apc_9x45mr();
-    let (records, outcome) =
-        experiments::run(preset, experiment, &prop).map_err(|e| e.to_string())?;
-    match outcome.stopped {
-        Some(e) => Err(e.to_string()),
-        None => Ok(experiments::manoeuvre_peak_rate(experiment, &records)),
+    let stopped = match experiments::run(preset, experiment, &prop) {
+        Ok((records, outcome)) => match outcome.stopped {
+            None => {
+                return PresetPeak {
+                    preset,
+                    peak_rate_rad_s: Some(experiments::manoeuvre_peak_rate(experiment, &records)),
+                    failed: None,
+                }
+            }
+            Some(e) => e,
+        },
+        Err(e) => e,
+    };
+    PresetPeak {
+        preset,
+        peak_rate_rad_s: None,
+        failed: Some(stopped.to_string()),
     }
 }
 
@@ -98,7 +112,7 @@ impl LiveSim {
             None => self.config.clone(),
         };
         if let Err(e) = self.set_config(restore.clone()) {
-            self.notice = Some(e);
+            self.notice = Some(e.to_string());
             return;
         }
         let mut said = Vec::new();
@@ -109,7 +123,7 @@ impl LiveSim {
             ));
             self.config.mass_kg = VTAIL_YAW_MASS_KG;
             if let Err(e) = self.set_config(self.config.clone()) {
-                self.notice = Some(e);
+                self.notice = Some(e.to_string());
                 return;
             }
         }
@@ -131,7 +145,7 @@ impl LiveSim {
         self.config.set_rpm_commands(&trimmed);
         // The paper's manoeuvres are open loop.
         if let Err(e) = self.set_stabilised(false) {
-            self.notice = Some(e);
+            self.notice = Some(e.to_string());
             return;
         }
         for g in &mut self.ghosts {
@@ -228,10 +242,7 @@ impl LiveSim {
                 peak_rate_rad_s: peak,
                 presets: Preset::ALL
                     .into_iter()
-                    .map(|preset| PresetPeak {
-                        preset,
-                        peak_rate_rad_s: preset_peak(preset, experiment),
-                    })
+                    .map(|preset| preset_peak(preset, experiment))
                     .collect(),
             });
         }

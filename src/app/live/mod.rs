@@ -8,6 +8,7 @@ pub mod flight;
 mod manoeuvre;
 
 use crate::app::config::LiveConfig;
+use crate::app::error::AppError;
 use crate::physics::control::{Controller, Gains, Sticks};
 use crate::physics::presets::Preset;
 use crate::physics::{Environment, MotorOutput, State, Vehicle};
@@ -85,10 +86,10 @@ impl LiveSim {
     }
 
     /// Starts from a configuration (checked).
-    pub fn from_config(config: LiveConfig) -> Result<Self, String> {
-        let vehicle = config.to_vehicle().map_err(|e| e.to_string())?;
-        let env = config.to_environment().map_err(|e| e.to_string())?;
-        let main = Flight::new(vehicle, env).map_err(|e| e.to_string())?;
+    pub fn from_config(config: LiveConfig) -> Result<Self, AppError> {
+        let vehicle = config.to_vehicle()?;
+        let env = config.to_environment()?;
+        let main = Flight::new(vehicle, env)?;
         let mut s = Self {
             config,
             paused: false,
@@ -183,7 +184,7 @@ impl LiveSim {
     /// session) and flies it from rest. The time scale, the controller gains,
     /// the flight mode (where the controller can fly the new geometry) and
     /// the compared configurations stay. A refused one changes nothing.
-    pub fn open(&mut self, config: LiveConfig) -> Result<(), String> {
+    pub fn open(&mut self, config: LiveConfig) -> Result<(), AppError> {
         self.set_config(config)?;
         self.reset();
         Ok(())
@@ -191,11 +192,11 @@ impl LiveSim {
 
     /// Applies an edited configuration; the physics sees it from the next step.
     /// A configuration the model refuses leaves the current one in place.
-    pub fn set_config(&mut self, config: LiveConfig) -> Result<(), String> {
-        let vehicle = config.to_vehicle().map_err(|e| e.to_string())?;
-        let env = config.to_environment().map_err(|e| e.to_string())?;
+    pub fn set_config(&mut self, config: LiveConfig) -> Result<(), AppError> {
+        let vehicle = config.to_vehicle()?;
+        let env = config.to_environment()?;
         // Check both before changing either, so a refusal changes nothing.
-        crate::physics::Simulator::new(vehicle.clone(), env, DT_S).map_err(|e| e.to_string())?;
+        crate::physics::Simulator::new(vehicle.clone(), env, DT_S)?;
         let was_stabilised = self.main.controller().is_some();
         let mut lost = None;
         if let Err(e) = self.main.set_environment(env) {
@@ -233,7 +234,7 @@ impl LiveSim {
     /// motor sliders (and stops a manoeuvre replay); a geometry it cannot fly
     /// is refused with the reason and direct commands stay. A ghost the
     /// controller cannot fly keeps its trim commands and says so.
-    pub fn set_stabilised(&mut self, on: bool) -> Result<(), String> {
+    pub fn set_stabilised(&mut self, on: bool) -> Result<(), AppError> {
         if on {
             if let Some(m) = self.manoeuvre.take() {
                 self.restore_after(m);
@@ -246,15 +247,13 @@ impl LiveSim {
                 self.config.set_rpm_commands(&rpm);
             }
             self.stabilised = false;
-            self.main.set_controller(None).map_err(|e| e.to_string())?;
+            self.main.set_controller(None)?;
             for g in &mut self.ghosts {
-                g.flight.set_controller(None).map_err(|e| e.to_string())?;
+                g.flight.set_controller(None)?;
             }
             return Ok(());
         }
-        self.main
-            .set_controller(Some(&self.gains))
-            .map_err(|e| e.to_string())?;
+        self.main.set_controller(Some(&self.gains))?;
         self.stabilised = true;
         for g in &mut self.ghosts {
             if let Err(e) = g.flight.set_controller(Some(&self.gains)) {
@@ -265,12 +264,12 @@ impl LiveSim {
     }
 
     /// Replaces the controller's gains (checked; the integrators are kept).
-    pub fn set_gains(&mut self, gains: Gains) -> Result<(), String> {
-        gains.validate("controller").map_err(|e| e.to_string())?;
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), AppError> {
+        gains.validate("controller")?;
         self.gains = gains;
         if let Err(e) = self.main.set_gains(&self.gains) {
             self.stabilised = false;
-            self.main.set_controller(None).map_err(|e| e.to_string())?;
+            self.main.set_controller(None)?;
             self.notice = Some(format!("stabilised flight off: {e}"));
         }
         for g in &mut self.ghosts {
@@ -287,21 +286,22 @@ impl LiveSim {
         label: &str,
         preset: Option<Preset>,
         vehicle: Vehicle,
-    ) -> Result<(), String> {
+    ) -> Result<(), AppError> {
         if self.ghosts.len() >= MAX_GHOSTS {
-            return Err(format!(
-                "at most {MAX_GHOSTS} configurations beside this one"
+            return Err(AppError::field(
+                "compare",
+                format!("at most {MAX_GHOSTS} configurations beside this one"),
             ));
         }
         let mut flight = Flight::new(vehicle.clone(), *self.environment())
-            .map_err(|e| format!("{label}: {e}"))?;
+            .map_err(|e| AppError::from(e).context(label))?;
         if let Err(e) = flight.trim() {
-            return Err(format!("{label}: {e}"));
+            return Err(AppError::from(e.clone()).context(label));
         }
         if self.stabilised {
             flight
                 .set_controller(Some(&self.gains))
-                .map_err(|e| format!("{label}: {e}"))?;
+                .map_err(|e| AppError::from(e).context(label))?;
         }
         self.ghosts.push(Ghost {
             label: label.to_owned(),

@@ -34,7 +34,7 @@ pub fn compare_ui(ui: &mut egui::Ui, live: &mut LiveSim, scene: &mut SceneOption
                             Some(p),
                             p.vehicle(&crate::formats::propeller_csv::apc_9x45mr()),
                         ) {
-                            live.notice = Some(e);
+                            live.notice = Some(e.to_string());
                         }
                     }
                 }
@@ -52,7 +52,7 @@ pub fn compare_ui(ui: &mut egui::Ui, live: &mut LiveSim, scene: &mut SceneOption
         let v = live.vehicle().clone();
         let n = live.ghosts.iter().filter(|g| g.preset.is_none()).count();
         if let Err(e) = live.add_ghost(&format!("snapshot {}", n + 1), None, v) {
-            live.notice = Some(e);
+            live.notice = Some(e.to_string());
         }
     }
     let mut remove = None;

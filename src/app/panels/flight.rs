@@ -68,7 +68,7 @@ impl FlightPanel {
             if ui.radio(!stab, "direct motor commands").clicked() && stab {
                 // Turning the controller off cannot fail: the sliders take over.
                 if let Err(e) = live.set_stabilised(false) {
-                    live.notice = Some(e);
+                    live.notice = Some(e.to_string());
                 }
             }
             if ui
@@ -216,7 +216,7 @@ fn gains_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     });
     if changed {
         if let Err(e) = live.set_gains(g) {
-            live.notice = Some(e);
+            live.notice = Some(e.to_string());
         }
     }
 }

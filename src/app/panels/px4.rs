@@ -2,6 +2,7 @@
 
 use egui::RichText;
 
+use crate::app::error::AppError;
 use crate::app::live::LiveSim;
 use crate::app::Action;
 use crate::formats::px4;
@@ -37,7 +38,7 @@ impl Px4Panel {
                         "from the Tiltlab app (KM at the current commands)",
                     ),
                 },
-                Err(e) => Action::Notice(format!("PX4 parameters: {e}")),
+                Err(e) => Action::Notice(AppError::from(e).context("PX4 parameters")),
             });
         }
         ui.add(
@@ -49,9 +50,7 @@ impl Px4Panel {
         if ui.button("Import pasted PX4 parameters").clicked() {
             actions.push(Action::OpenScenario {
                 source: "PX4 parameters".into(),
-                scenario: Box::new(
-                    px4::scenario_from_params(&self.paste).map_err(|e| e.to_string()),
-                ),
+                scenario: Box::new(px4::scenario_from_params(&self.paste).map_err(AppError::from)),
             });
         }
     }

@@ -4,6 +4,7 @@
 use egui::RichText;
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 
+use crate::app::error::AppError;
 use crate::app::live::LiveSim;
 
 use crate::app::panels::RED;
@@ -16,7 +17,7 @@ pub struct ValidationPanel {
     pub rpm_scale: f64,
     pub motor_rpm_scale: [f64; 4],
     pub arm_delta_mm: [f64; 4],
-    pub result: Option<Result<ValidationResult, String>>,
+    pub result: Option<Result<ValidationResult, AppError>>,
 }
 
 pub struct ValidationResult {
@@ -44,7 +45,7 @@ pub enum DroppedCsv {
 }
 
 /// Reads a dropped CSV as a bench table (`throttle_pct,...`) or a flight log (`t_s,...`).
-pub fn read_dropped_csv(name: &str, text: &str) -> Result<DroppedCsv, String> {
+pub fn read_dropped_csv(name: &str, text: &str) -> Result<DroppedCsv, AppError> {
     use crate::formats::bench_csv::Calibration;
     use crate::formats::flight_log::FlightLog;
     let header = text
@@ -53,23 +54,20 @@ pub fn read_dropped_csv(name: &str, text: &str) -> Result<DroppedCsv, String> {
         .find(|l| !l.is_empty() && !l.starts_with('#'))
         .unwrap_or("");
     if header.starts_with("throttle_pct") {
-        Calibration::from_csv(text, name)
-            .map(DroppedCsv::Bench)
-            .map_err(|e| e.to_string())
+        Ok(DroppedCsv::Bench(Calibration::from_csv(text, name)?))
     } else if header.starts_with("t_s") {
-        FlightLog::from_csv(text, name)
-            .map(DroppedCsv::Log)
-            .map_err(|e| e.to_string())
+        Ok(DroppedCsv::Log(FlightLog::from_csv(text, name)?))
     } else {
-        Err(format!(
-            "{name}: a CSV here is a flight log (header `t_s,...`) or a bench table (`throttle_pct,...`)"
+        Err(AppError::field(
+            name,
+            "a CSV here is a flight log (header `t_s,...`) or a bench table (`throttle_pct,...`)",
         ))
     }
 }
 
 impl ValidationPanel {
     /// Takes a dropped CSV as the log or the bench table (by its header).
-    pub fn open_csv(&mut self, name: &str, text: &str) -> Result<(), String> {
+    pub fn open_csv(&mut self, name: &str, text: &str) -> Result<(), AppError> {
         self.result = None;
         match read_dropped_csv(name, text)? {
             DroppedCsv::Bench(c) => self.calibration = Some((name.to_owned(), c)),
@@ -84,9 +82,10 @@ impl ValidationPanel {
         use crate::studies::replay::{self, Corrections};
         let v = &*self;
         let Some((_, log)) = &v.log else {
-            self.result = Some(Err(
-                "drop a flight-log CSV first (or load the example)".into()
-            ));
+            self.result = Some(Err(AppError::field(
+                "flight log",
+                "drop a flight-log CSV first (or load the example)",
+            )));
             return;
         };
         let sc = Scenario {
@@ -111,7 +110,7 @@ impl ValidationPanel {
         };
         let result = replay::replay(log, &sc, v.calibration.as_ref().map(|c| &c.1), &corrections)
             .map(|(rows, summary)| ValidationResult { rows, summary })
-            .map_err(|e| e.to_string());
+            .map_err(AppError::from);
         self.result = Some(result);
     }
 
@@ -136,7 +135,7 @@ impl ValidationPanel {
                         .open_csv("log_mismatch.csv", &ex.log_mismatch_csv)
                         .and_then(|()| self.open_csv("bench.csv", &ex.bench_csv));
                     if let Err(e) = opened {
-                        live.notice = Some(e);
+                        live.notice = Some(e.to_string());
                     }
                 }
                 Err(e) => live.notice = Some(e.to_string()),
@@ -170,7 +169,7 @@ impl ValidationPanel {
         match &self.result {
             None => {}
             Some(Err(e)) => {
-                ui.colored_label(RED, e);
+                ui.colored_label(RED, e.to_string());
             }
             Some(Ok(r)) => {
                 let s = &r.summary;

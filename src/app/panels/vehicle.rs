@@ -107,7 +107,7 @@ pub fn preset_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
                     Err(e) => format!("{label}: no trim ({e})"),
                 });
             }
-            Err(e) => live.notice = Some(e),
+            Err(e) => live.notice = Some(e.to_string()),
         }
     }
 }
@@ -325,7 +325,7 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     if changed {
         config.classify();
         if let Err(e) = live.set_config(config) {
-            live.notice = Some(e);
+            live.notice = Some(e.to_string());
         }
     }
 }
@@ -364,9 +364,9 @@ pub fn result_card(ctx: &egui::Context, live: &mut LiveSim) {
             egui::Grid::new("result-presets").show(ui, |ui| {
                 for p in &r.presets {
                     ui.label(p.preset.label());
-                    match &p.peak_rate_rad_s {
-                        Ok(x) => ui.label(format!("{x:.3} rad/s")),
-                        Err(e) => ui.colored_label(RED, e),
+                    match (p.peak_rate_rad_s, &p.failed) {
+                        (Some(x), _) => ui.label(format!("{x:.3} rad/s")),
+                        (None, e) => ui.colored_label(RED, e.as_deref().unwrap_or("not flown")),
                     };
                     ui.end_row();
                 }

@@ -1,5 +1,6 @@
 //! The native window: files in the working directory, no page URL, no gamepad.
 
+use crate::app::error::AppError;
 use crate::app::DroppedFiles;
 use crate::physics::control::Sticks;
 
@@ -14,15 +15,15 @@ pub fn read_fragment() -> Option<String> {
 }
 
 /// Natively there is no page URL to write.
-pub fn write_fragment(_fragment: &str) -> Result<(), String> {
+pub fn write_fragment(_fragment: &str) -> Result<(), AppError> {
     Ok(())
 }
 
 /// Writes `text` to `name` in the working directory.
-pub fn download(name: &str, text: &str) -> Result<String, String> {
+pub fn download(name: &str, text: &str) -> Result<String, AppError> {
     std::fs::write(name, text)
         .map(|()| format!("wrote {name}"))
-        .map_err(|e| format!("{name}: {e}"))
+        .map_err(|e| AppError::Platform(format!("{name}: {e}")))
 }
 
 /// Reads a dropped file's bytes into `slot`.
@@ -32,7 +33,7 @@ pub fn read_dropped(
     slot: &DroppedFiles,
     _ctx: &egui::Context,
 ) {
-    let bytes = file.bytes();
+    let bytes = file.bytes().map_err(AppError::Platform);
     slot.lock().map(|mut v| v.push((name, bytes))).ok();
 }
 

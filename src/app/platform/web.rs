@@ -2,6 +2,7 @@
 
 use wasm_bindgen::{JsCast, JsValue};
 
+use crate::app::error::AppError;
 use crate::app::DroppedFiles;
 use crate::physics::control::Sticks;
 
@@ -27,23 +28,24 @@ pub fn read_fragment() -> Option<String> {
 }
 
 /// Sets the page URL's fragment without a new history entry.
-pub fn write_fragment(fragment: &str) -> Result<(), String> {
+pub fn write_fragment(fragment: &str) -> Result<(), AppError> {
+    let failed = |e: JsValue| AppError::Platform(format!("could not update the page URL: {e:?}"));
     let history = web_sys::window()
-        .ok_or("no window")?
+        .ok_or_else(|| AppError::Platform("no window".into()))?
         .history()
-        .map_err(|e| format!("{e:?}"))?;
+        .map_err(failed)?;
     history
         .replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{fragment}")))
-        .map_err(|e| format!("could not update the page URL: {e:?}"))
+        .map_err(failed)
 }
 
 /// Offers `text` as a download named `name`.
-pub fn download(name: &str, text: &str) -> Result<String, String> {
+pub fn download(name: &str, text: &str) -> Result<String, AppError> {
     let a = web_sys::window()
         .and_then(|w| w.document())
         .and_then(|d| d.create_element("a").ok())
         .and_then(|e| e.dyn_into::<web_sys::HtmlAnchorElement>().ok())
-        .ok_or("the page cannot offer a download")?;
+        .ok_or_else(|| AppError::Platform("the page cannot offer a download".into()))?;
     let encoded: String = text
         .bytes()
         .map(|b| {
@@ -70,7 +72,7 @@ pub fn read_dropped(
     let slot = slot.clone();
     let ctx = ctx.clone();
     wasm_bindgen_futures::spawn_local(async move {
-        let bytes = file.bytes_async().await;
+        let bytes = file.bytes_async().await.map_err(AppError::Platform);
         slot.lock().map(|mut v| v.push((name, bytes))).ok();
         ctx.request_repaint();
     });

@@ -7,6 +7,7 @@ use eframe::egui_wgpu::{self, wgpu};
 use glam::Mat4;
 use wgpu::util::DeviceExt;
 
+use crate::app::error::AppError;
 use crate::app::view::scene::{Mesh, Vertex};
 
 /// The scene shader (validated by naga in a test).
@@ -243,7 +244,7 @@ pub fn render_offscreen(
     width: u32,
     height: u32,
     background: wgpu::Color,
-) -> Result<Vec<u8>, String> {
+) -> Result<Vec<u8>, AppError> {
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     let mut renderer = SceneRenderer::new(device, format, Some(DEPTH_FORMAT));
     renderer.prepare(device, queue, mesh, view_proj);
@@ -331,10 +332,10 @@ pub fn render_offscreen(
             submission_index: None,
             timeout: Some(std::time::Duration::from_secs(60)),
         })
-        .map_err(|e| format!("waiting for the GPU: {e}"))?;
+        .map_err(|e| AppError::Platform(format!("waiting for the GPU: {e}")))?;
     let data = slice
         .get_mapped_range()
-        .map_err(|e| format!("reading back: {e}"))?;
+        .map_err(|e| AppError::Platform(format!("reading back: {e}")))?;
     let mut pixels = Vec::with_capacity((width * height * 4) as usize);
     for row in 0..height {
         let start = (row * padded_row) as usize;
