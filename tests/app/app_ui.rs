@@ -296,3 +296,34 @@ fn dropped_flight_log_and_bench_table_replay_in_the_app() {
     let d = roll_divergence(&h);
     assert!(d < 1e-9, "{d}");
 }
+
+#[test]
+fn space_pauses_the_period_steps_and_flight_keys_say_where_they_fly() {
+    let mut h = harness();
+    h.step();
+    assert!(!h.state().live.paused);
+    h.key_press(egui::Key::Space);
+    h.step();
+    assert!(h.state().live.paused);
+    // Step sizes: 10 ms chosen, then `.` advances exactly 10 steps, paused.
+    h.get_by_label("10 ms").click();
+    h.step();
+    let before = h.state().live.steps_total();
+    h.key_press(egui::Key::Period);
+    h.step();
+    assert_eq!(h.state().live.steps_total(), before + 10);
+    assert!(h.state().live.paused);
+    h.get_by_label("Step").click();
+    h.step();
+    assert_eq!(h.state().live.steps_total(), before + 20);
+    // In direct mode a flight key does nothing but say how to fly with it.
+    assert!(!h.state().live.stabilised());
+    h.key_press(egui::Key::W);
+    h.step();
+    let info = h.state().live.info.clone().unwrap_or_default();
+    assert!(info.contains("stabilised"), "{info}");
+    assert_eq!(h.state().live.sticks.pitch, 0.0);
+    h.key_press(egui::Key::Space);
+    h.step();
+    assert!(!h.state().live.paused);
+}

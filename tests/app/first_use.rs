@@ -126,3 +126,24 @@ fn free_flight_pauses_once_tumbled_or_flown_off() {
     assert!(live.state().position_nav_m.length() > MAX_DISTANCE_M);
     assert!(live.state().position_nav_m.length() < MAX_DISTANCE_M + 1.0);
 }
+
+#[test]
+fn falling_behind_is_a_passing_notice() {
+    let mut live = LiveSim::new(Preset::Normal);
+    assert_eq!(live.recently_behind(), None);
+    live.advance(2.0);
+    let dropped = live.recently_behind().unwrap();
+    assert!((dropped - (2.0 - tiltlab::app::live::MAX_CATCH_UP_S)).abs() < 1e-9);
+    // Frames that keep up: it goes once 3 s of flight have passed since.
+    for _ in 0..150 {
+        live.advance(0.016);
+    }
+    assert!(live.t_s() > 2.0);
+    assert!(live.recently_behind().is_some());
+    for _ in 0..100 {
+        live.advance(0.016);
+    }
+    assert_eq!(live.recently_behind(), None, "t = {}", live.t_s());
+    // The total stays counted.
+    assert!((live.behind_s - dropped).abs() < 1e-9);
+}

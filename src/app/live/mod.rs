@@ -21,6 +21,9 @@ pub use manoeuvre::{Manoeuvre, ManoeuvreResult, PresetPeak, MAX_DISTANCE_M, WATC
 /// dropped and counted in [`LiveSim::behind_s`] (shown in the app).
 pub const MAX_CATCH_UP_S: f64 = 0.25;
 
+/// How long (simulated) a "fell behind" notice stays, s.
+pub const BEHIND_NOTICE_S: f64 = 3.0;
+
 /// The most configurations compared beside the main one.
 pub const MAX_GHOSTS: usize = 2;
 
@@ -71,6 +74,12 @@ pub struct LiveSim {
     stabilised: bool,
     /// The pilot's sticks (keyboard, gamepad, on-screen), read by the controller.
     pub sticks: Sticks,
+    /// How many 1 ms steps the Step button (and the `.` key) advances.
+    pub step_steps: u64,
+    /// When simulated time was last dropped (frames too slow), s of flight.
+    behind_at_s: Option<f64>,
+    /// How much was dropped then, s.
+    behind_last_s: f64,
     /// Configurations flown beside this one (compare mode).
     pub ghosts: Vec<Ghost>,
 }
@@ -107,6 +116,9 @@ impl LiveSim {
             gains: Gains::default(),
             stabilised: false,
             sticks: Sticks::default(),
+            step_steps: 1,
+            behind_at_s: None,
+            behind_last_s: 0.0,
             ghosts: Vec::new(),
         };
         s.reset();
@@ -392,6 +404,22 @@ impl LiveSim {
         self.after_step();
     }
 
+    /// Pauses and advances `n` steps (the Step button).
+    pub fn step(&mut self, n: u64) {
+        self.paused = true;
+        for _ in 0..n {
+            self.step_once();
+        }
+        self.refresh_outputs();
+    }
+
+    /// The simulated time dropped lately (within [`BEHIND_NOTICE_S`] of
+    /// flight), s, for a passing notice; None when the app keeps up.
+    pub fn recently_behind(&self) -> Option<f64> {
+        let at = self.behind_at_s?;
+        (self.t_s() - at < BEHIND_NOTICE_S).then_some(self.behind_last_s)
+    }
+
     /// Advances by a frame's wall time: `time_scale * wall_dt` of simulated
     /// time in whole steps. Returns the steps taken.
     pub fn advance(&mut self, wall_dt_s: f64) -> u64 {
@@ -400,7 +428,13 @@ impl LiveSim {
         }
         self.accumulator_s += wall_dt_s * self.time_scale;
         if self.accumulator_s > MAX_CATCH_UP_S {
-            self.behind_s += self.accumulator_s - MAX_CATCH_UP_S;
+            let dropped = self.accumulator_s - MAX_CATCH_UP_S;
+            self.behind_s += dropped;
+            self.behind_last_s = match self.behind_at_s {
+                Some(t) if self.t_s() - t < BEHIND_NOTICE_S => self.behind_last_s + dropped,
+                _ => dropped,
+            };
+            self.behind_at_s = Some(self.t_s());
             self.accumulator_s = MAX_CATCH_UP_S;
         }
         // Whole steps in the accumulated time; the 1e-6 step tolerance keeps

@@ -41,6 +41,28 @@ impl FlightPanel {
                 s.yaw += axis(&[Key::Q], &[Key::E]);
                 s.throttle += axis(&[Key::F], &[Key::R]);
             });
+            // The keys fly only under the controller: say so when they are pressed.
+            let flight_key = ctx.input(|i| {
+                [
+                    Key::W,
+                    Key::A,
+                    Key::S,
+                    Key::D,
+                    Key::Q,
+                    Key::E,
+                    Key::R,
+                    Key::F,
+                ]
+                .iter()
+                .any(|k| i.key_pressed(*k))
+            });
+            if flight_key && !live.stabilised() {
+                live.info = Some(
+                    "W/A/S/D, Q/E and R/F fly the vehicle in stabilised mode: choose \
+                     \"stabilised\" under Flight mode (the motor sliders drive it now)"
+                        .into(),
+                );
+            }
         }
         if let Some(g) = platform::gamepad_sticks() {
             s.roll += g.roll;

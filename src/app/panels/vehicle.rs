@@ -25,11 +25,22 @@ pub fn run_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
         }
         if ui
             .button("Step")
-            .on_hover_text("One 1 ms physics step")
+            .on_hover_text(format!(
+                "pause and advance {} ms (key: .); Space runs and pauses",
+                live.step_steps
+            ))
             .clicked()
         {
-            live.paused = true;
-            live.step_once();
+            live.step(live.step_steps);
+        }
+        for n in [1, 10, 100] {
+            if ui
+                .selectable_label(live.step_steps == n, format!("{n} ms"))
+                .on_hover_text("how far Step advances")
+                .clicked()
+            {
+                live.step_steps = n;
+            }
         }
         if ui
             .button("Reset to trim")
@@ -46,10 +57,16 @@ pub fn run_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             .suffix("x"),
     );
     ui.label(format!("t = {:.3} s", live.t_s()));
-    if live.behind_s > 0.0 {
-        ui.colored_label(
-            Color32::from_rgb(230, 160, 0),
-            format!("fell behind real time: {:.2} s dropped", live.behind_s),
+    if let Some(dropped_s) = live.recently_behind() {
+        // A passing notice: it goes 3 s (simulated) after the last drop.
+        ui.label(
+            RichText::new(format!(
+                "frames came too slowly for real time: {dropped_s:.2} s of flight skipped \
+                 ({:.1} s in all); the physics itself is unchanged",
+                live.behind_s
+            ))
+            .small()
+            .color(Color32::from_rgb(230, 160, 0)),
         );
     }
     if let Some(n) = &live.notice {
@@ -229,14 +246,18 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             for (i, m) in config.motors.iter_mut().enumerate() {
                 ui.horizontal(|ui| {
                     ui.label(format!("M{}", i + 1));
-                    let cw = m.spin == Spin::Cw;
-                    if ui
-                        .selectable_label(cw, m.spin.as_str())
-                        .on_hover_text("spin seen from above; click to reverse")
-                        .clicked()
-                    {
-                        m.spin = m.spin.reversed();
-                        changed = true;
+                    for spin in [Spin::Cw, Spin::Ccw] {
+                        if ui
+                            .selectable_label(m.spin == spin, spin.as_str())
+                            .on_hover_text(
+                                "spin seen from above: cw clockwise (orange disc), ccw counter-clockwise (teal)",
+                            )
+                            .clicked()
+                            && m.spin != spin
+                        {
+                            m.spin = spin;
+                            changed = true;
+                        }
                     }
                 });
                 changed |= ui
@@ -244,11 +265,19 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
                         egui::Slider::new(&mut m.tilt_deg[0], -45.0..=45.0)
                             .text(format!("M{} βx°", i + 1)),
                     )
+                    .on_hover_text(
+                        "βx: the motor's tilt about body x, deg; positive leans its thrust \
+                         toward +y (right)",
+                    )
                     .changed();
                 changed |= ui
                     .add(
                         egui::Slider::new(&mut m.tilt_deg[1], -45.0..=45.0)
                             .text(format!("M{} βy°", i + 1)),
+                    )
+                    .on_hover_text(
+                        "βy: the motor's tilt about body y, deg; positive leans its thrust \
+                         toward +x (forward)",
                     )
                     .changed();
             }
