@@ -26,18 +26,19 @@ pub fn plots_ui(ui: &mut egui::Ui, live: &LiveSim) {
             &mut cols[0],
             TimePlot::new(
                 "angles",
-                axes(["roll φ rad", "pitch θ rad", "yaw ψ rad"]),
-                0.05,
+                axes(["roll φ °", "pitch θ °", "yaw ψ °"]),
+                3.0,
                 &|s, k| s.euler_rad[k],
-            ),
+            )
+            .angles(),
         );
         plot_ghosts(
             &mut cols[1],
             TimePlot::new(
                 "rates",
-                axes(["p rad/s", "q rad/s", "r rad/s"]),
-                0.1,
-                &|s, k| s.rate_rad_s[k],
+                axes(["p °/s", "q °/s", "r °/s"]),
+                6.0,
+                &|s, k| s.rate_rad_s[k].to_degrees(),
             ),
         );
     });
@@ -74,6 +75,24 @@ struct TimePlot<'a> {
     /// The y range always includes +-this (0: just zero), so rounding noise is not magnified.
     y_half_range: f64,
     value: &'a dyn Fn(&Sample, usize) -> f64,
+    /// Angles in rad, drawn continuous (unwrapped across +-180°) and in degrees.
+    angles: bool,
+}
+
+/// Unwraps an angle series (rad) into a continuous one, in degrees.
+fn unwrap_deg(points: &mut [[f64; 2]]) {
+    let tau = std::f64::consts::TAU;
+    let mut offset = 0.0;
+    let mut prev: Option<f64> = None;
+    for p in points {
+        let raw = p[1];
+        if let Some(q) = prev {
+            let d = raw - q;
+            offset -= tau * (d / tau).round();
+        }
+        prev = Some(raw);
+        p[1] = (raw + offset).to_degrees();
+    }
 }
 
 impl<'a> TimePlot<'a> {
@@ -88,7 +107,32 @@ impl<'a> TimePlot<'a> {
             names,
             y_half_range,
             value,
+            angles: false,
         }
+    }
+
+    /// The values are angles in rad: drawn continuous and in degrees.
+    fn angles(mut self) -> Self {
+        self.angles = true;
+        self
+    }
+
+    /// One line's points: every `stride`-th sample's value `k` against time.
+    fn series(
+        &self,
+        samples: &std::collections::VecDeque<Sample>,
+        stride: usize,
+        k: usize,
+    ) -> Vec<[f64; 2]> {
+        let mut points: Vec<[f64; 2]> = samples
+            .iter()
+            .step_by(stride)
+            .map(|s| [s.t_s, (self.value)(s, k)])
+            .collect();
+        if self.angles {
+            unwrap_deg(&mut points);
+        }
+        points
     }
 
     /// Draws the main history solid and each ghost's dashed, in the same colour per quantity.
@@ -109,22 +153,18 @@ impl<'a> TimePlot<'a> {
             .include_y(self.y_half_range)
             .legend(Legend::default())
             .link_axis(link, [true, false])
-            .x_axis_label("t (s)")
+            .x_axis_label(if self.angles {
+                "t (s); degrees here, rad in files and the API"
+            } else {
+                "t (s)"
+            })
             .show(ui, |p| {
                 for (k, name) in self.names.iter().enumerate() {
-                    let points: Vec<[f64; 2]> = history
-                        .iter()
-                        .step_by(stride)
-                        .map(|s| [s.t_s, (self.value)(s, k)])
-                        .collect();
+                    let points = self.series(history, stride, k);
                     let colour = PLOT_COLOURS[k % PLOT_COLOURS.len()];
                     p.line(Line::new(name.clone(), PlotPoints::from(points)).color(colour));
                     for (g, gh) in ghosts {
-                        let points: Vec<[f64; 2]> = gh
-                            .iter()
-                            .step_by(stride)
-                            .map(|s| [s.t_s, (self.value)(s, k)])
-                            .collect();
+                        let points = self.series(gh, stride, k);
                         // Named by the ghost alone: one legend entry (and toggle) per ghost.
                         p.line(
                             Line::new(format!("{g} (dashed)"), PlotPoints::from(points))
@@ -134,5 +174,24 @@ impl<'a> TimePlot<'a> {
                     }
                 }
             });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn an_angle_that_wraps_is_drawn_continuous_in_degrees() {
+        let pi = std::f64::consts::PI;
+        let mut p = [
+            [0.0, pi - 0.1],
+            [1.0, -pi + 0.1],
+            [2.0, -pi + 0.3],
+            [3.0, pi - 0.2],
+        ];
+        super::unwrap_deg(&mut p);
+        let want = [180.0 - 5.73, 180.0 + 5.73, 180.0 + 17.19, 180.0 - 11.46];
+        for (got, want) in p.iter().zip(want) {
+            assert!((got[1] - want).abs() < 0.01, "{got:?} vs {want}");
+        }
     }
 }

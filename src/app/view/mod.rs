@@ -136,8 +136,11 @@ pub fn scene_ui(
         rect.left_top() + egui::vec2(8.0, 8.0),
         egui::Align2::LEFT_TOP,
         format!(
-            "roll {:+.3}  pitch {:+.3}  yaw {:+.3} rad   alt {:.2} m   drag: orbit · shift-drag: pan · wheel/pinch: zoom · double-click: reset view",
-            e.roll, e.pitch, e.yaw, -state.position_nav_m.z
+            "roll {:+.1}°  pitch {:+.1}°  yaw {:+.1}°   alt {:.2} m   drag: orbit · shift-drag: pan · wheel/pinch: zoom · double-click: reset view",
+            e.roll.to_degrees(),
+            e.pitch.to_degrees(),
+            e.yaw.to_degrees(),
+            -state.position_nav_m.z
         ),
         egui::FontId::monospace(12.0),
         Color32::from_gray(210),
