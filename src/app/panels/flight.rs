@@ -171,12 +171,14 @@ fn gains_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             .changed();
         changed |= ui.radio_value(&mut g.mode, Mode::Rate, "rates").changed();
     });
+    ui.label(RichText::new("each row: roll, pitch, yaw").small());
     let mut row3 = |ui: &mut egui::Ui, label: &str, hint: &str, v: &mut [f64; 3], speed: f64| {
         ui.horizontal(|ui| {
             ui.label(label).on_hover_text(hint);
-            for x in v.iter_mut() {
+            for (x, axis) in v.iter_mut().zip(crate::physics::Axis::ALL) {
                 changed |= ui
                     .add(egui::DragValue::new(x).speed(speed).range(0.0..=1.0e4))
+                    .on_hover_text(format!("{label}, {axis}"))
                     .changed();
             }
         });
