@@ -445,6 +445,7 @@ impl eframe::App for TiltlabApp {
             )
         });
         panels::vehicle::result_card(ui.ctx(), &mut self.live);
+        panels::vehicle::runaway_card(ui.ctx(), &mut self.live);
         self.run_actions(ui.ctx());
         if !self.live.paused {
             ui.ctx().request_repaint();

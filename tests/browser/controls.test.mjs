@@ -31,6 +31,9 @@ const SKIP = [
   ...['Fly it again', 'Keep flying', 'Close window'].map((label) => ({
     role: 'button', label, reason: 'on the manoeuvre result card, which closes when one of its buttons is pressed; first_use.test.mjs clicks each',
   })),
+  // It appears only when open-loop flight has tumbled or flown off, which the
+  // walk may or may not bring about.
+  { role: 'button', label: 'Back to trim', reason: 'on the runaway card, shown only after a tumble; first_use.test.mjs clicks it' },
 ];
 
 // Smaller than the app tests' 1280 x 800: SwiftShader draws about twice as
@@ -211,6 +214,15 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
         await click(c);
         let list = await controls(what);
         let now = find(list);
+        if (now && now.expanded === before.expanded) {
+          // The layout moved under the pointer (a notice came or went): once more.
+          now = await reveal(now, find);
+          if (now) {
+            await click(now);
+            list = await controls(what);
+            now = find(list);
+          }
+        }
         const effect = !now || now.expanded !== before.expanded;
         if (now && now.expanded === false) {
           // That closed it: open it again, so that its controls are pressed too.
@@ -259,7 +271,7 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   const skipReason = (c) => SKIP.find((s) => s.role === c.role && (!s.label || s.label === c.label))?.reason;
   // Radios pressed earlier and now off: pressing one again may enable controls
   // that a mode disabled (the motor sliders under the stabilised mode).
-  const retried = new Set();
+  const retried = new Map(); // radio key -> times pressed again
   const groups = [];
   for (;;) {
     assert.ok(Date.now() - started < WALK_BUDGET_MS, `the walk took over ${WALK_BUDGET_MS / 1000} s (${presses} presses)`);
@@ -279,12 +291,20 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
     next = next || list.find((c) => pending(c) && c.enabled);
     if (!next) {
       const disabled = list.filter((c) => !pressed.has(keyOf(c)) && !skipped.has(keyOf(c)));
-      if (disabled.length === 0) break;
-      const radio = list.find((c) => c.role === 'radio' && c.enabled && c.toggled === 'false' && pressed.has(keyOf(c)) && !retried.has(keyOf(c)));
+      // Controls seen before and gone now, unpressed: a mode that showed them
+      // was left (a gain the controller cannot fly with turns stabilised
+      // flight off, and its panel with it).
+      const inList = new Set(list.map(keyOf));
+      const gone = [...found.keys()].filter((k) => !inList.has(k) && !pressed.has(k) && !skipped.has(k));
+      const waiting = disabled.length ? disabled.map(describe) : gone;
+      if (waiting.length === 0) break;
+      const radio = list.find((c) => c.role === 'radio' && c.enabled && c.toggled === 'false' && pressed.has(keyOf(c)) && (retried.get(keyOf(c)) || 0) < 5);
       if (radio) {
-        retried.add(keyOf(radio));
-        console.log(`  ${disabled.length} disabled (${describe(disabled[0])}...): pressing ${describe(radio)} again`);
+        retried.set(keyOf(radio), (retried.get(keyOf(radio)) || 0) + 1);
+        console.log(`  ${waiting.length} ${disabled.length ? 'disabled' : 'gone'} (${waiting[0]}...): pressing ${describe(radio)} again`);
         next = radio;
+      } else if (!disabled.length) {
+        break;
       } else {
         // Nothing enables them: press them as they are (a click on a disabled control).
         next = disabled[0];

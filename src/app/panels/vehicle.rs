@@ -57,29 +57,11 @@ pub fn run_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             .suffix("x"),
     );
     ui.label(format!("t = {:.3} s", live.t_s()));
-    if let Some(dropped_s) = live.recently_behind() {
-        // A passing notice: it goes 3 s (simulated) after the last drop.
-        ui.label(
-            RichText::new(format!(
-                "frames came too slowly for real time: {dropped_s:.2} s of flight skipped \
-                 ({:.1} s in all); the physics itself is unchanged",
-                live.behind_s
-            ))
-            .small()
-            .color(Color32::from_rgb(230, 160, 0)),
-        );
-    }
     if let Some(n) = &live.notice {
         ui.colored_label(RED, n);
     }
     if let Some(n) = &live.info {
         ui.label(RichText::new(n).color(INFO));
-    }
-    if let Some(why) = live.runaway.clone() {
-        ui.colored_label(RED, format!("Paused: {why}."));
-        if ui.button("Back to trim").clicked() {
-            live.back_to_trim();
-        }
     }
     ui.separator();
 }
@@ -357,6 +339,28 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             live.notice = Some(e.to_string());
         }
     }
+}
+
+/// Why free flight paused (tumbled, flown off), over the 3D view, with the
+/// way back. A window, so the side panel does not move when it comes.
+pub fn runaway_card(ctx: &egui::Context, live: &mut LiveSim) {
+    let Some(why) = live.runaway.clone() else {
+        return;
+    };
+    egui::Window::new("Paused")
+        .anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 12.0))
+        .collapsible(false)
+        .resizable(false)
+        .show(ctx, |ui| {
+            ui.colored_label(RED, format!("{why}."));
+            if ui
+                .button("Back to trim")
+                .on_hover_text("back to rest at the origin, every motor at its trim speed")
+                .clicked()
+            {
+                live.back_to_trim();
+            }
+        });
 }
 
 /// The result card of a finished manoeuvre, over the 3D view: the peak

@@ -145,4 +145,19 @@ pub fn scene_ui(
         egui::FontId::monospace(12.0),
         Color32::from_gray(210),
     );
+    if let Some(dropped_s) = live.recently_behind() {
+        // A passing notice over the view (it goes 3 s of flight after the
+        // last drop), so the panel's layout does not move under the pointer.
+        painter.text(
+            rect.left_bottom() + egui::vec2(8.0, -8.0),
+            egui::Align2::LEFT_BOTTOM,
+            format!(
+                "frames came too slowly for real time: {dropped_s:.2} s of flight skipped \
+                 ({:.1} s in all); the physics itself is unchanged",
+                live.behind_s
+            ),
+            egui::FontId::proportional(13.0),
+            Color32::from_rgb(230, 160, 0),
+        );
+    }
 }
