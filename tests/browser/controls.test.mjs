@@ -268,6 +268,8 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
     }
   }
 
+  // The same control under another row label or index (a row whose label changed).
+  const sameControl = (k) => k.split('|').filter((_, i) => i !== 2 && i !== 4).join('|');
   const skipReason = (c) => SKIP.find((s) => s.role === c.role && (!s.label || s.label === c.label))?.reason;
   // Radios pressed earlier and now off: pressing one again may enable controls
   // that a mode disabled (the motor sliders under the stabilised mode).
@@ -295,7 +297,8 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
       // was left (a gain the controller cannot fly with turns stabilised
       // flight off, and its panel with it).
       const inList = new Set(list.map(keyOf));
-      const gone = [...found.keys()].filter((k) => !inList.has(k) && !pressed.has(k) && !skipped.has(k));
+      const pressedAs = new Set([...pressed.keys()].map(sameControl));
+      const gone = [...found.keys()].filter((k) => !inList.has(k) && !pressed.has(k) && !skipped.has(k) && !pressedAs.has(sameControl(k)));
       const waiting = disabled.length ? disabled.map(describe) : gone;
       if (waiting.length === 0) break;
       const radio = list.find((c) => c.role === 'radio' && c.enabled && c.toggled === 'false' && pressed.has(keyOf(c)) && (retried.get(keyOf(c)) || 0) < 5);
@@ -345,7 +348,6 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   // that left the layout before its turn (a row whose label changed, a ghost
   // removed) counts when the same control (role, section and label) was
   // pressed under its other name; it is listed.
-  const sameControl = (k) => k.split('|').filter((_, i) => i !== 2 && i !== 4).join('|');
   const pressedSame = new Set([...pressed.keys()].map(sameControl));
   const left = [...found.keys()].filter((k) => !pressed.has(k) && !skipped.has(k));
   const equivalent = left.filter((k) => pressedSame.has(sameControl(k)));
