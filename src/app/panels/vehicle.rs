@@ -6,6 +6,18 @@ use egui::{Color32, RichText};
 use crate::app::live::{LiveSim, WATCH_AFTER_INPUT_S};
 use crate::app::panels::RED;
 
+/// The two tilt angles of a motor: their symbol and what they mean.
+const TILTS: [(&str, &str); 2] = [
+    (
+        "βx",
+        "βx: the motor's tilt about body x, deg; positive leans its thrust toward +y (right)",
+    ),
+    (
+        "βy",
+        "βy: the motor's tilt about body y, deg; positive leans its thrust toward +x (forward)",
+    ),
+];
+
 /// The colour of what the app says it did.
 const INFO: Color32 = Color32::from_rgb(120, 200, 140);
 use crate::physics::presets::Preset;
@@ -242,26 +254,15 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
                         }
                     }
                 });
-                changed |= ui
-                    .add(
-                        egui::Slider::new(&mut m.tilt_deg[0], -45.0..=45.0)
-                            .text(format!("M{} βx°", i + 1)),
-                    )
-                    .on_hover_text(
-                        "βx: the motor's tilt about body x, deg; positive leans its thrust \
-                         toward +y (right)",
-                    )
-                    .changed();
-                changed |= ui
-                    .add(
-                        egui::Slider::new(&mut m.tilt_deg[1], -45.0..=45.0)
-                            .text(format!("M{} βy°", i + 1)),
-                    )
-                    .on_hover_text(
-                        "βy: the motor's tilt about body y, deg; positive leans its thrust \
-                         toward +x (forward)",
-                    )
-                    .changed();
+                for (tilt, (name, hint)) in m.tilt_deg.iter_mut().zip(TILTS) {
+                    changed |= ui
+                        .add(
+                            egui::Slider::new(tilt, -45.0..=45.0)
+                                .text(format!("M{} {name}°", i + 1)),
+                        )
+                        .on_hover_text(hint)
+                        .changed();
+                }
             }
         });
     ui.collapsing("Vehicle", |ui| {
