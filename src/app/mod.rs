@@ -257,13 +257,13 @@ impl TiltlabApp {
         for action in std::mem::take(&mut self.actions) {
             match action {
                 Action::OpenScenario { source, scenario } => self.open_scenario(&source, *scenario),
-                Action::Download { name, text } => {
-                    self.live.notice =
-                        Some(platform::download(&name, &text).unwrap_or_else(|e| e.to_string()));
-                }
+                Action::Download { name, text } => match platform::download(&name, &text) {
+                    Ok(done) => self.live.info = Some(done),
+                    Err(e) => self.live.notice = Some(e.to_string()),
+                },
                 Action::CopyShareLink => {
                     ctx.copy_text(self.share_link());
-                    self.live.notice = Some("share link copied".into());
+                    self.live.info = Some("share link copied to the clipboard".into());
                 }
                 Action::Notice(n) => self.live.notice = Some(n.to_string()),
             }

@@ -327,3 +327,17 @@ fn space_pauses_the_period_steps_and_flight_keys_say_where_they_fly() {
     h.step();
     assert!(!h.state().live.paused);
 }
+
+#[test]
+fn copying_the_share_link_says_so() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Share and keep").click();
+    h.step();
+    h.get_by_label("Copy share link").click();
+    h.step();
+    h.step();
+    let info = h.state().live.info.clone().unwrap_or_default();
+    assert_eq!(info, "share link copied to the clipboard");
+    assert!(h.state().live.notice.is_none());
+}
