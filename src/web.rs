@@ -127,6 +127,28 @@ impl WebHandle {
         Ok(self.controls.json())
     }
 
+    /// Opens or closes the welcome (Help > Welcome; `?`).
+    #[wasm_bindgen(js_name = showHelp)]
+    pub fn show_help(&self, open: bool) -> Result<(), JsValue> {
+        let mut app = self.app()?;
+        app.help.open = open;
+        app.request_repaint();
+        Ok(())
+    }
+
+    /// The share link "Copy share link" copies (configuration, flight mode,
+    /// compared presets, camera, open sections).
+    #[wasm_bindgen(js_name = shareLink)]
+    pub fn share_link(&self) -> Result<String, JsValue> {
+        Ok(self.app()?.share_link())
+    }
+
+    /// Where the last frame put the side panel, the 3D view and the plots, as JSON.
+    #[wasm_bindgen]
+    pub fn layout(&self) -> Result<String, JsValue> {
+        serde_json::to_string(&self.app()?.layout).map_err(|e| JsValue::from_str(&e.to_string()))
+    }
+
     /// Asks for a new frame (the tests' check that frames keep coming).
     #[wasm_bindgen(js_name = requestRepaint)]
     pub fn request_repaint(&self) -> Result<(), JsValue> {

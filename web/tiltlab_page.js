@@ -37,6 +37,12 @@ async function main() {
       return r;
     }),
     requestRepaint: () => call(() => handle.requestRepaint()),
+    // Opens (true) or closes (false) the welcome.
+    showHelp: (open) => call(() => handle.showHelp(!!open)),
+    // The link "Copy share link" copies.
+    shareLink: () => call(() => handle.shareLink()),
+    // Where the last frame put the side panel, 3D view and plots, in CSS pixels of the canvas.
+    layout: () => call(() => JSON.parse(handle.layout())),
     // The panic message once the app has panicked, else null.
     panicked: () => (handle.hasPanicked() ? (handle.panicMessage() || 'unknown panic') : null),
     startedMs: null,

@@ -7,10 +7,13 @@
 pub mod config;
 pub mod error;
 pub mod frame_history;
+pub mod help;
 pub mod live;
 pub mod panels;
 pub mod platform;
+pub mod sections;
 pub mod share;
+pub mod style;
 pub mod view;
 
 use std::sync::Arc;
@@ -66,6 +69,26 @@ struct Session {
     scene: SceneOptions,
     #[serde(default)]
     gains: crate::physics::control::Gains,
+    /// egui's zoom factor (View > UI scale, Ctrl +/-).
+    #[serde(default)]
+    ui_scale: Option<f32>,
+    /// The welcome was closed once: it does not open by itself again.
+    #[serde(default)]
+    welcome_seen: bool,
+}
+
+/// Where the last frame put the parts of the window, in CSS pixels of the
+/// canvas (egui points times the zoom factor): the layout tests' measure.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Layout {
+    /// `[x0, y0, x1, y1]` of the whole window, the side panel, the 3D view and the plots.
+    pub window: [f32; 4],
+    pub side_panel: [f32; 4],
+    pub view: [f32; 4],
+    pub plots: [f32; 4],
+    /// The UI scale (egui's zoom factor).
+    pub ui_scale: f32,
+    pub help_open: bool,
 }
 
 /// What a panel asks the shell to do after this frame's layout.
@@ -82,6 +105,8 @@ pub enum Action {
     CopyShareLink,
     /// Show why something was refused.
     Notice(AppError),
+    /// Open a file chooser (a scenario .toml or a CSV, read as if dropped).
+    PickFile,
 }
 
 /// The Tiltlab app.
@@ -109,6 +134,16 @@ pub struct TiltlabApp {
     pub px4: Px4Panel,
     /// The validation replay's inputs and result.
     pub validation: ValidationPanel,
+    /// The native file chooser while it is open.
+    picker: Option<platform::FilePicker>,
+    /// The welcome and the menu bar.
+    pub help: help::Help,
+    /// The side panel's sections, open or closed.
+    pub sections: sections::Sections,
+    /// The welcome was closed once (kept with the session).
+    welcome_seen: bool,
+    /// Where the last frame put the panels.
+    pub layout: Layout,
     /// What the panels asked for this frame.
     actions: Vec<Action>,
     /// To wake the app up after a change from outside (the embedding API).
@@ -142,6 +177,11 @@ impl TiltlabApp {
             sweep: SweepPanel::default(),
             px4: Px4Panel::default(),
             validation: ValidationPanel::default(),
+            picker: None,
+            layout: Layout::default(),
+            help: help::Help { open: true },
+            sections: sections::Sections::default(),
+            welcome_seen: false,
             actions: Vec::new(),
             ctx: cc.egui_ctx.clone(),
         };
@@ -153,22 +193,66 @@ impl TiltlabApp {
                 app.restore(session);
             }
         }
-        cc.egui_ctx.set_theme(egui::Theme::Dark);
-        cc.egui_ctx.set_fonts(fonts());
-        let mut style = (*cc.egui_ctx.global_style()).clone();
-        style.animation_time = 0.0;
-        cc.egui_ctx.set_global_style(style);
+        style::apply(&cc.egui_ctx);
         app
     }
 
     /// Applies a share link's fragment; a malformed one is refused with a
     /// notice and the current configuration stays.
     pub fn open_fragment(&mut self, fragment: &str) {
-        match LiveConfig::from_fragment(fragment) {
-            Ok(Some(config)) if config == self.live.config => {}
+        let refused = |e: AppError| format!("{e}; kept the current configuration");
+        // Both parts are read before anything is applied.
+        let view = match share::ShareView::from_fragment(fragment) {
+            Ok(v) => v,
+            Err(e) => {
+                self.live.notice = Some(refused(e));
+                return;
+            }
+        };
+        let opened = match LiveConfig::from_fragment(fragment) {
+            Ok(Some(config)) if config == self.live.config => true,
             Ok(Some(config)) => self.open_config("share link", Ok(config)),
-            Ok(None) => {}
-            Err(e) => self.live.notice = Some(format!("{e}; kept the current configuration")),
+            Ok(None) => true,
+            Err(e) => {
+                self.live.notice = Some(refused(e));
+                false
+            }
+        };
+        if let (true, Some(v)) = (opened, view) {
+            self.apply_view(v);
+        }
+    }
+
+    /// A share link's view: flight mode, compared presets, camera, open sections.
+    fn apply_view(&mut self, v: share::ShareView) {
+        let live = &mut self.live;
+        let result = (|| {
+            live.ghosts.clear();
+            for p in &v.compare {
+                live.add_ghost(
+                    p.label(),
+                    Some(*p),
+                    p.vehicle(&crate::formats::propeller_csv::apc_9x45mr()),
+                )?;
+            }
+            live.set_stabilised(v.stabilised)
+        })();
+        if let Err(e) = result {
+            self.live.notice = Some(format!("share link: {e}"));
+        }
+        if let Some(c) = v.camera {
+            self.camera = c;
+        }
+        self.sections.set_open(&v.open_panels);
+    }
+
+    /// What a share link carries beside the configuration, as things are now.
+    pub fn share_view(&self) -> share::ShareView {
+        share::ShareView {
+            stabilised: self.live.stabilised(),
+            compare: self.live.ghosts.iter().filter_map(|g| g.preset).collect(),
+            camera: Some(self.camera),
+            open_panels: self.sections.open_now(),
         }
     }
 
@@ -191,13 +275,23 @@ impl TiltlabApp {
     /// with the time scale, the controller gains and the compared
     /// configurations kept; refused with a notice naming `source`, keeping
     /// the current one.
-    pub fn open_config(&mut self, source: &str, config: Result<LiveConfig, AppError>) {
-        if let Err(e) = config.and_then(|c| self.live.open(c)) {
-            self.live.notice = Some(format!("{source}: {e}; kept the current configuration"));
+    /// True when it was opened.
+    pub fn open_config(&mut self, source: &str, config: Result<LiveConfig, AppError>) -> bool {
+        match config.and_then(|c| self.live.open(c)) {
+            Ok(()) => true,
+            Err(e) => {
+                self.live.notice = Some(format!("{source}: {e}; kept the current configuration"));
+                false
+            }
         }
     }
 
     fn restore(&mut self, s: Session) {
+        self.welcome_seen = s.welcome_seen;
+        self.help.open = !s.welcome_seen;
+        if let Some(z) = s.ui_scale.filter(|z| z.is_finite()) {
+            self.ctx.set_zoom_factor(z.clamp(0.5, 3.0));
+        }
         if let Err(e) = self.live.set_gains(s.gains) {
             self.live.notice = Some(format!(
                 "saved controller gains refused ({e}); defaults used"
@@ -247,9 +341,10 @@ impl TiltlabApp {
         self.live.state_json(&self.backend)
     }
 
-    /// A link that restores the current configuration.
+    /// A link that restores the current configuration, flight mode,
+    /// compared presets, camera and open sections.
     pub fn share_link(&self) -> String {
-        platform::page_link(&self.live.config.to_fragment())
+        platform::page_link(&self.share_view().fragment(&self.live.config))
     }
 
     /// Carries out what the panels asked for this frame.
@@ -266,6 +361,10 @@ impl TiltlabApp {
                     self.live.info = Some("share link copied to the clipboard".into());
                 }
                 Action::Notice(n) => self.live.notice = Some(n.to_string()),
+                Action::PickFile => match platform::FilePicker::open(&self.dropped, ctx) {
+                    Ok(p) => self.picker = p,
+                    Err(e) => self.live.notice = Some(e.to_string()),
+                },
             }
         }
     }
@@ -347,67 +446,37 @@ impl TiltlabApp {
     /// The side panel: every section in order.
     fn side_panel_ui(&mut self, ui: &mut egui::Ui) {
         use panels::{compare, effectiveness, vehicle};
+        let s = &mut self.sections;
         vehicle::run_ui(ui, &mut self.live);
         ui.separator();
         vehicle::preset_ui(ui, &mut self.live);
-        egui::CollapsingHeader::new("Flight mode")
-            .default_open(true)
-            .show(ui, |ui| self.flight.ui(ui, &mut self.live));
-        vehicle::manoeuvres_ui(ui, &mut self.live);
-        vehicle::edit_ui(ui, &mut self.live);
-        ui.collapsing("Control effectiveness", |ui| {
+        s.show(ui, "Flight mode", true, |ui| {
+            self.flight.ui(ui, &mut self.live)
+        });
+        vehicle::manoeuvres_ui(ui, &mut self.live, s);
+        vehicle::edit_ui(ui, &mut self.live, s);
+        s.show(ui, "Control effectiveness", false, |ui| {
             effectiveness::effectiveness_ui(ui, &self.live)
         });
-        ui.collapsing("Compare configurations", |ui| {
+        s.show(ui, "Compare configurations", false, |ui| {
             compare::compare_ui(ui, &mut self.live, &mut self.scene)
         });
-        ui.collapsing("Tilt sweep", |ui| self.sweep.ui(ui));
-        ui.collapsing("Validation replay (flight log)", |ui| {
-            self.validation.ui(ui, &mut self.live)
+        s.show(ui, "Tilt sweep", false, |ui| self.sweep.ui(ui));
+        s.show(ui, "Validation replay (flight log)", false, |ui| {
+            self.validation.ui(ui, &mut self.live, &mut self.actions)
         });
-        ui.collapsing("View", |ui| {
+        s.show(ui, "View", false, |ui| {
             panels::view_options_ui(ui, &mut self.camera, &mut self.scene)
         });
-        ui.collapsing("Share and keep", |ui| {
+        s.show(ui, "Share and keep", false, |ui| {
             panels::share_ui(ui, &self.live, &mut self.actions);
             ui.separator();
             self.px4.ui(ui, &self.live, &mut self.actions);
         });
+        s.end_frame();
         ui.separator();
         ui.label(RichText::new(format!("backend: {}", self.backend)).weak());
-        ui.label(
-            RichText::new(
-                "yellow: thrust per motor · magenta: resultant · orange/teal: cw/ccw rotors",
-            )
-            .weak()
-            .small(),
-        );
     }
-}
-
-/// One text font (Ubuntu Light, as egui ships it) plus egui's small icon font.
-/// egui's full default set adds emoji and monospace fonts worth about 1 MB to
-/// the web download; the app needs neither.
-fn fonts() -> egui::FontDefinitions {
-    let mut fonts = egui::FontDefinitions::empty();
-    fonts.font_data.insert(
-        "ubuntu-light".into(),
-        Arc::new(egui::FontData::from_static(include_bytes!(
-            "../../assets/fonts/Ubuntu-Light.ttf"
-        ))),
-    );
-    fonts.font_data.insert(
-        "egui-icons".into(),
-        Arc::new(egui::FontData::from_static(include_bytes!(
-            "../../assets/fonts/egui-icons.ttf"
-        ))),
-    );
-    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
-        fonts
-            .families
-            .insert(family, vec!["ubuntu-light".into(), "egui-icons".into()]);
-    }
-    fonts
 }
 
 impl eframe::App for TiltlabApp {
@@ -417,6 +486,8 @@ impl eframe::App for TiltlabApp {
         self.last_time_s = Some(now);
         self.flight.read_sticks(ui.ctx(), &mut self.live);
         self.shortcuts(ui.ctx());
+        self.help.shortcut(ui.ctx());
+        self.welcome_seen |= !self.help.open;
         self.live.advance(wall_dt);
         if let Some(cpu) = frame.info().cpu_usage {
             self.frame_history.push(cpu as f64 * 1e3);
@@ -425,17 +496,39 @@ impl eframe::App for TiltlabApp {
         self.take_dropped_files(ui.ctx());
         self.update_fragment();
 
-        egui::Panel::left("controls")
-            .default_size(300.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.side_panel_ui(ui));
-            });
-        egui::Panel::bottom("plots")
+        let window = ui.max_rect();
+        egui::Panel::top("menu").show(ui, |ui| self.help.menu_bar(ui));
+        // Resizable by its edge, never wider than 45 % of the window (the 3D
+        // view keeps the rest), and not growing as sections open: the scroll
+        // area takes the panel's width and wraps or clips what is wider.
+        let width = ui.available_width();
+        let side = egui::Panel::left("controls")
             .resizable(true)
-            .default_size(320.0)
-            .min_size(240.0)
-            .show(ui, |ui| panels::plots::plots_ui(ui, &self.live));
-        egui::CentralPanel::no_frame().show(ui, |ui| {
+            .default_size(310.0_f32.min(0.45 * width))
+            .size_range(200.0_f32.min(0.45 * width)..=0.45 * width)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| self.side_panel_ui(ui));
+            })
+            .response
+            .rect;
+        let height = ui.available_height();
+        let plots = egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(360.0_f32.min(0.45 * height))
+            .size_range(200.0_f32.min(0.3 * height)..=0.7 * height)
+            .show(ui, |ui| {
+                // Clipped to the panel, which then never grows with its content.
+                let height = ui.available_height();
+                egui::ScrollArea::vertical()
+                    .id_salt("plots-scroll")
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| panels::plots::plots_ui(ui, &self.live, height));
+            })
+            .response
+            .rect;
+        let view = egui::CentralPanel::no_frame().show(ui, |ui| {
             view::scene_ui(
                 ui,
                 &self.live,
@@ -444,8 +537,25 @@ impl eframe::App for TiltlabApp {
                 self.has_renderer,
             )
         });
+        let z = ui.ctx().zoom_factor();
+        let css = |r: egui::Rect| [r.min.x * z, r.min.y * z, r.max.x * z, r.max.y * z];
+        self.layout = Layout {
+            window: css(window),
+            side_panel: css(side),
+            view: css(view.response.rect),
+            plots: css(plots),
+            ui_scale: z,
+            help_open: self.help.open,
+        };
         panels::vehicle::result_card(ui.ctx(), &mut self.live);
         panels::vehicle::runaway_card(ui.ctx(), &mut self.live);
+        self.help.window(ui.ctx());
+        self.validation.result_window(ui.ctx());
+        if let Some(p) = &mut self.picker {
+            if !p.ui(ui.ctx(), &self.dropped) {
+                self.picker = None;
+            }
+        }
         self.run_actions(ui.ctx());
         if !self.live.paused {
             ui.ctx().request_repaint();
@@ -458,6 +568,8 @@ impl eframe::App for TiltlabApp {
             camera: self.camera,
             scene: self.scene,
             gains: self.live.gains.clone(),
+            ui_scale: Some(self.ctx.zoom_factor()),
+            welcome_seen: self.welcome_seen,
         };
         eframe::set_value(storage, STORAGE_KEY, &session);
     }

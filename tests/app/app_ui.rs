@@ -332,6 +332,9 @@ fn space_pauses_the_period_steps_and_flight_keys_say_where_they_fly() {
 fn copying_the_share_link_says_so() {
     let mut h = harness();
     h.step();
+    // Close the open section above, so that "Share and keep" fits in the panel.
+    h.get_by_label("Tilts and spins").click();
+    h.step();
     h.get_by_label("Share and keep").click();
     h.step();
     h.get_by_label("Copy share link").click();
@@ -340,4 +343,83 @@ fn copying_the_share_link_says_so() {
     let info = h.state().live.info.clone().unwrap_or_default();
     assert_eq!(info, "share link copied to the clipboard");
     assert!(h.state().live.notice.is_none());
+}
+
+/// Hovers `node` until its tooltip shows, then returns whether a label
+/// containing `text` is on screen.
+fn tooltip_shows(h: &mut Harness<'static, TiltlabApp>, label: &str, text: &str) -> bool {
+    // A slider's text is a second node with its label: the first one will do.
+    h.get_all_by_label(label)
+        .next()
+        .expect("the control is there")
+        .hover();
+    for _ in 0..4 {
+        h.step();
+        if h.query_all_by_label_contains(text).next().is_some() {
+            return true;
+        }
+    }
+    false
+}
+
+#[test]
+fn every_symbol_and_gain_axis_has_a_tooltip() {
+    let mut h = harness();
+    h.ctx.all_styles_mut(|s| s.interaction.tooltip_delay = 0.0);
+    h.step();
+    h.get_by_label("Start exploring").click();
+    h.step();
+    // Tilt symbols.
+    assert!(tooltip_shows(&mut h, "M1 βx°", "tilt about body x"));
+    assert!(tooltip_shows(&mut h, "M1 βy°", "tilt about body y"));
+    // The plots' symbols, on their legends.
+    assert!(tooltip_shows(&mut h, "J", "advance ratio"));
+    assert!(tooltip_shows(
+        &mut h,
+        "V axial m/s",
+        "along its thrust axis"
+    ));
+    assert!(tooltip_shows(
+        &mut h,
+        "angles °",
+        "rad in files and the API"
+    ));
+    // Each motor's speed and thrust beside its slider: J, CT and CP explained.
+    h.get_by_label("Tilts and spins").click();
+    h.step();
+    h.get_by_label("Motor speeds").click();
+    h.step();
+    h.get_all_by_label_contains(" rpm  ")
+        .next()
+        .expect("a motor reading")
+        .hover();
+    let mut found = false;
+    for _ in 0..4 {
+        h.step();
+        found |= h
+            .query_all_by_label_contains("thrust coefficient")
+            .next()
+            .is_some();
+    }
+    assert!(found, "no CT/CP tooltip on the motor reading");
+    // The controller gains: each column names its axis.
+    h.get_by_label("Motor speeds").click();
+    h.step();
+    h.get_by_label("stabilised").click();
+    h.step();
+    h.step();
+    h.get_by_label("Controller gains").click();
+    h.step();
+    h.step();
+    assert!(tooltip_shows(
+        &mut h,
+        "rate P 1/s",
+        "angular acceleration per rad/s"
+    ));
+    for axis in ["roll", "pitch", "yaw"] {
+        assert!(
+            h.query_all_by_label(axis).next().is_some(),
+            "no {axis} column over the gains"
+        );
+    }
 }

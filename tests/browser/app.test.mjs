@@ -28,6 +28,7 @@ before(async () => {
   page.on('pageerror', (e) => console.log('[page error]', e.message));
   await page.goto(url);
   await page.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
+  await page.evaluate(() => window.tiltlab.showHelp(false));
 });
 
 after(async () => {
@@ -148,6 +149,7 @@ async function openPage(ctx, href) {
   p.on('pageerror', (e) => console.log('[page error]', e.message));
   await p.goto(href);
   await p.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
+  await p.evaluate(() => window.tiltlab.showHelp(false));
   return p;
 }
 

@@ -15,11 +15,11 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { out, BACKEND, EXPECTED_BACKEND, serveDist, launch, openApp, closeAll, sleep } from './harness.mjs';
+import { root, out, BACKEND, EXPECTED_BACKEND, serveDist, launch, openApp, closeAll, sleep } from './harness.mjs';
 
 // Hard bounds: a walk that does not end is a failure, not a hang.
 const MAX_PRESSES = 800;
-const WALK_BUDGET_MS = 4 * 60 * 1000;
+const WALK_BUDGET_MS = 6 * 60 * 1000;
 // TILTLAB_WALK_VERBOSE=1 prints each press.
 const verbose = !!process.env.TILTLAB_WALK_VERBOSE;
 // Controls not pressed on purpose, by role + label; each with its reason.
@@ -29,7 +29,7 @@ const SKIP = [
   // The result card appears when a manoeuvre ends and goes when one of its
   // buttons is pressed, taking the others with it.
   ...['Fly it again', 'Keep flying', 'Close window'].map((label) => ({
-    role: 'button', label, reason: 'on the manoeuvre result card, which closes when one of its buttons is pressed; first_use.test.mjs clicks each',
+    role: 'button', label, reason: 'closes its window (the manoeuvre result card, the validation replay) and the window\'s other controls with it; first_use.test.mjs clicks each',
   })),
   // It appears only when open-loop flight has tumbled or flown off, which the
   // walk may or may not bring about.
@@ -44,6 +44,7 @@ const viewport = { w: 960, h: 640 };
 let server, browser, context, page, url;
 const pageErrors = [];
 const downloads = [];
+const choosers = [];
 
 before(async () => {
   ({ server, url } = await serveDist());
@@ -53,6 +54,12 @@ before(async () => {
   page = await context.newPage();
   page.on('download', (d) => { downloads.push(d.suggestedFilename()); });
   page.on('dialog', (d) => d.dismiss().catch(() => {}));
+  // "Open a file…" opens the browser's file chooser: hand it the example
+  // flight log, which the app then reads as a dropped one.
+  page.on('filechooser', (fc) => {
+    choosers.push(fc.isMultiple() ? 'multiple' : 'single');
+    fc.setFiles(path.join(root, 'assets/validation/log_mismatch.csv')).catch((e) => console.log('filechooser', e.message));
+  });
   await openApp(page, url, pageErrors);
 });
 
@@ -366,7 +373,7 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   const summary = {
     backend: BACKEND, found: found.size, pressed: total, presses, skipped: Object.fromEntries(skipped),
     vanished_before_pressed: vanished, left_before_their_turn_same_control_pressed: equivalent, pressed_while_disabled: pressedDisabled, no_visible_effect: noEffect, toggle_refused_by_app: refused,
-    by_role: byRole, downloads, clipboard: clipboard.slice(0, 60), walk_s: +(ms / 1000).toFixed(1),
+    by_role: byRole, downloads, file_choosers: choosers, clipboard: clipboard.slice(0, 60), walk_s: +(ms / 1000).toFixed(1),
   };
   console.log('controls', JSON.stringify(summary, null, 1));
   fs.mkdirSync(out, { recursive: true });
@@ -383,4 +390,6 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   // Real input reached the widgets: checkboxes toggled, sections opened and closed, values moved.
   assert.deepEqual(noEffect, [], 'pressed without the effect the input should have');
   assert.ok(downloads.length >= 2, `downloads: ${JSON.stringify(downloads)}`);
+  // Both "Open a file…" buttons opened the browser's chooser.
+  assert.ok(choosers.length >= 2, `file choosers: ${JSON.stringify(choosers)}`);
 });

@@ -13,23 +13,32 @@ import { root, serveDist, launch, openApp, closeAll, sleep } from './harness.mjs
 
 const cargoTarget = process.env.CARGO_TARGET_DIR ? path.resolve(root, process.env.CARGO_TARGET_DIR) : path.join(root, 'target');
 
-let server, browser, page, url;
+let server, browser, context, page, url;
 const pageErrors = [];
 
 before(async () => {
   ({ server, url } = await serveDist());
   browser = await launch();
-  page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-  await openApp(page, url, pageErrors);
+  context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: url.replace(/\/$/, '') });
+  page = await context.newPage();
+  // A fresh profile: the welcome is up, as a first-time user sees it.
+  await openApp(page, url, pageErrors, { keepWelcome: true });
 });
 
 after(() => closeAll(browser, server));
 const state = () => page.evaluate(() => window.tiltlab.getState());
 
 // The control labelled `label` (exactly), as the app drew it in a frame after this call.
-async function find(label) {
+async function find(label, p = page) {
   for (let i = 0; i < 100; i++) {
-    const r = await page.evaluate(() => { window.tiltlab.requestRepaint(); return window.tiltlab.controls(); });
+    // The controls of a frame drawn after this call (frames can be slow in software rendering).
+    const f0 = await p.evaluate(() => { window.tiltlab.requestRepaint(); return window.tiltlab.frameStats().frames_drawn; });
+    for (let k = 0; k < 200; k++) {
+      if (await p.evaluate((f) => { window.tiltlab.requestRepaint(); return window.tiltlab.frameStats().frames_drawn > f; }, f0)) break;
+      await sleep(20);
+    }
+    const r = await p.evaluate(() => window.tiltlab.controls());
     const c = (r.controls || []).find((c) => c.label === label && c.rect);
     if (c) return c;
     await sleep(50);
@@ -37,23 +46,108 @@ async function find(label) {
   throw new Error(`no control "${label}" on the page`);
 }
 
-async function click(label) {
-  const c = await find(label);
-  const [x, y] = [(c.rect[0] + c.rect[2]) / 2, (c.rect[1] + c.rect[3]) / 2];
-  await page.mouse.move(x, y);
-  await page.mouse.down();
-  await page.mouse.up();
+// Clicks the control labelled `label` with the mouse, first scrolling it
+// into view with the wheel (the side panel scrolls).
+async function click(label, p = page) {
+  const vp = p.viewportSize();
+  for (let i = 0; i < 60; i++) {
+    const c = await find(label, p);
+    const [x, y] = [(c.rect[0] + c.rect[2]) / 2, (c.rect[1] + c.rect[3]) / 2];
+    // Still moving (a smooth scroll): look again.
+    const again = await find(label, p);
+    if (Math.abs(again.rect[1] - c.rect[1]) > 0.5) continue;
+    if (y > 6 && y < vp.height - 6) {
+      // Hover first, for a frame, as a hand does; then press and release.
+      await p.mouse.move(x, y);
+      await sleep(100);
+      await p.mouse.down();
+      await p.mouse.up();
+      return;
+    }
+    await p.mouse.move(Math.max(5, x), vp.height / 2);
+    await p.mouse.wheel(0, Math.max(-500, Math.min(500, y - vp.height / 2)));
+    await sleep(150);
+  }
+  throw new Error(`"${label}" did not scroll into view`);
+}
+
+// Opens a side-panel section (a click only when it is closed).
+// A click that lands as the layout moves (a notice, a smooth scroll) is tried again, as a person would.
+async function openSection(label, p = page) {
+  for (let attempt = 0; attempt < 3; attempt++) {
+    if ((await find(label, p)).expanded === true) return;
+    await click(label, p);
+    for (let i = 0; i < 20; i++) {
+      if ((await find(label, p)).expanded === true) return;
+      await sleep(50);
+    }
+  }
+  throw new Error(`section "${label}" did not open`);
+}
+
+// On a failure, what the page showed.
+async function shot(name) {
+  fs.mkdirSync(path.join(root, 'target/test-images'), { recursive: true });
+  await page.screenshot({ path: path.join(root, `target/test-images/first_use-${name}.png`) });
 }
 
 async function until(what, f, timeout = 60000) {
   const t0 = Date.now();
   for (;;) {
     const s = await state();
-    if (f(s)) return s;
+    if (await f(s)) return s;
     if (Date.now() - t0 > timeout) throw new Error(`${what}: not within ${timeout} ms: ${JSON.stringify(s).slice(0, 400)}`);
     await sleep(100);
   }
 }
+
+test('the welcome greets a first-time user, closes with its button and comes back with ?', async () => {
+  let l = await page.evaluate(() => window.tiltlab.layout());
+  assert.equal(l.help_open, true, 'a fresh profile shows the welcome');
+  await click('Start exploring');
+  await until('the welcome closes', async () => !(await page.evaluate(() => window.tiltlab.layout())).help_open);
+  await page.mouse.move(900, 300);
+  await page.keyboard.type('?');
+  await until('? opens it again', async () => (await page.evaluate(() => window.tiltlab.layout())).help_open);
+  await page.keyboard.type('?');
+  await until('? closes it', async () => !(await page.evaluate(() => window.tiltlab.layout())).help_open);
+  // And from the Help menu.
+  await click('Help');
+  await click('Welcome and shortcuts (?)');
+  await until('Help > Welcome opens it', async () => (await page.evaluate(() => window.tiltlab.layout())).help_open);
+  await click('Start exploring');
+  await until('closed again', async () => !(await page.evaluate(() => window.tiltlab.layout())).help_open);
+  await page.keyboard.press('Escape');
+});
+
+test('Open a file… opens a scenario through the browser\'s file chooser', async () => {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'tiltlab-open-'));
+  const file = path.join(dir, 'heavier.toml');
+  const toml = await page.evaluate(() => window.tiltlab.scenarioToml());
+  fs.writeFileSync(file, toml.replace(/mass_kg = [0-9.]+/, 'mass_kg = 1.37'));
+  await openSection('Share and keep');
+  const chosen = new Promise((resolve) => page.once('filechooser', (fc) => {
+    fc.setFiles(file).then(() => resolve(true), (e) => { console.log('setFiles', e.message); resolve(false); });
+  }));
+  await click('Open a file…');
+  const opened = await Promise.race([chosen, sleep(10000).then(() => false)]);
+  if (!opened) await shot('open-file');
+  assert.ok(opened, `no file chooser opened: ${JSON.stringify((await state()).notice)}`);
+  const s = await until('the file opens', (s) => s.mass_kg === 1.37);
+  assert.equal(s.notice, null);
+});
+
+test('choosing a preset trims it and says so', async () => {
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', trim: true, reset: true, paused: false, time_scale: 1 }));
+  await click('Normal');
+  const s = await until('the normal quad is chosen', (s) => s.preset === 'normal');
+  assert.match(s.info || '', /Normal: trimmed to \d+, \d+, \d+, \d+ rpm/);
+  const spread = Math.max(...s.rpm_command) - Math.min(...s.rpm_command);
+  assert.ok(spread < 1e-6, `trimmed alike: ${s.rpm_command}`);
+  await sleep(1000);
+  const later = await state();
+  assert.ok(Math.abs(later.roll) < 1e-6 && Math.abs(later.pitch) < 1e-6, `it hovers level: ${later.roll} ${later.pitch}`);
+});
 
 test('a manoeuvre ends with a result card that holds the native figures', async () => {
   await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', mass_kg: 1.3, trim: true, reset: true, paused: false, time_scale: 4 }));
@@ -111,5 +205,55 @@ test('open-loop flight that tumbles pauses, and Back to trim brings it home', as
   assert.ok(s.t < 0.5, `t = ${s.t}`);
   const spread = Math.max(...s.rpm_command) - Math.min(...s.rpm_command);
   assert.ok(spread < 1e-6, `the normal quad trims all motors alike: ${s.rpm_command}`);
+  assert.deepEqual(pageErrors, []);
+});
+
+test('a copied share link carries the flight mode, compared presets, camera and open sections', async () => {
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', trim: true, reset: true, paused: false, stabilised: true, compare: ['normal', 'dihedral'] }));
+  await openSection('Share and keep');
+  await click('Copy share link');
+  const s = await until('the copy is confirmed', (s) => (s.info || '').includes('share link copied'));
+  assert.equal(s.notice, null);
+  const link = await page.evaluate(() => navigator.clipboard.readText());
+  assert.match(link, /#config=.*&view=/);
+  assert.equal(link, await page.evaluate(() => window.tiltlab.shareLink()));
+  // Opened in a fresh profile (no saved session).
+  const fresh = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await fresh.newPage();
+  const errors = [];
+  await openApp(p, link, errors);
+  const o = await p.evaluate(() => window.tiltlab.getState());
+  assert.equal(o.stabilised, true, 'the flight mode comes with the link');
+  assert.deepEqual(o.ghosts.map((g) => g.label), ['Normal', 'Dihedral']);
+  const share = await find('Share and keep', p);
+  const open = (await p.evaluate(() => window.tiltlab.controls())).controls
+    .filter((c) => c.role === 'collapsing_header' && c.expanded === true).map((c) => c.label);
+  assert.equal(share.expanded, true, `open sections: ${open}`);
+  assert.deepEqual(errors, []);
+  await fresh.close();
+  await page.evaluate(() => window.tiltlab.setConfig({ stabilised: false, compare: [] }));
+});
+
+test('the validation replay warns of the wrong vehicle, loads the log\'s, and pauses the live flight', async () => {
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'normal', trim: true, reset: true, paused: false }));
+  await openSection('Validation replay (flight log)').catch(async (e) => { await shot('validation-section'); throw e; });
+  await click('Load the example').catch(async (e) => { await shot('validation'); throw e; });
+  await click('Load the log\'s vehicle');
+  await until('the V-tail is loaded', (s) => Math.abs(s.tilt_deg[1][0] - 30) < 1e-9 && Math.abs(s.tilt_deg[3][0] + 30) < 1e-9);
+  // The warning and its button are gone now that the vehicles match.
+  let still = true;
+  for (let i = 0; i < 50 && still; i++) {
+    await sleep(100);
+    still = (await page.evaluate(() => { window.tiltlab.requestRepaint(); return window.tiltlab.controls(); }))
+      .controls.some((c) => c.label === "Load the log's vehicle");
+  }
+  assert.equal(still, false, 'the mismatch warning stays after loading the log\'s vehicle');
+  await click('Replay');
+  const s = await until('the replay pauses the live flight', (s) => s.paused);
+  assert.equal(s.notice, null);
+  // The result window's close button: the window goes, the flight stays paused.
+  await click('Close window');
+  await sleep(300);
+  assert.equal((await state()).paused, true);
   assert.deepEqual(pageErrors, []);
 });

@@ -65,15 +65,59 @@ export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 /// Opens the app in `page` with its errors collected into `pageErrors`
 /// (and printed), and waits for the first frame.
-export async function openApp(page, url, pageErrors) {
+export async function openApp(page, url, pageErrors, { keepWelcome = false } = {}) {
   page.on('console', (m) => { if (m.type() === 'error') console.log('[page]', m.text()); });
   page.on('pageerror', (e) => { pageErrors.push(e.message); console.log('[page error]', e.message); });
   await page.goto(url);
   await waitForFirstFrame(page);
+  // A fresh profile shows the welcome; tests that are not about it close it
+  // (first_use.test.mjs closes it with its button, as a person does).
+  if (!keepWelcome) await page.evaluate(() => window.tiltlab.showHelp(false));
 }
 
 /// Closes the browser and the server (an `after` hook).
 export async function closeAll(browser, server) {
   await browser?.close();
   server?.close();
+}
+
+/// The control labelled `label` (exactly) in a frame drawn after this call.
+export async function findControl(page, label) {
+  for (let i = 0; i < 100; i++) {
+    // The controls of a frame drawn after this call (frames can be slow in software rendering).
+    const f0 = await page.evaluate(() => { window.tiltlab.requestRepaint(); return window.tiltlab.frameStats().frames_drawn; });
+    for (let k = 0; k < 200; k++) {
+      if (await page.evaluate((f) => { window.tiltlab.requestRepaint(); return window.tiltlab.frameStats().frames_drawn > f; }, f0)) break;
+      await sleep(20);
+    }
+    const r = await page.evaluate(() => window.tiltlab.controls());
+    const c = (r.controls || []).find((c) => c.label === label && c.rect);
+    if (c) return c;
+    await sleep(50);
+  }
+  throw new Error(`no control "${label}" on the page`);
+}
+
+/// Clicks the control labelled `label` with the mouse, scrolling it into view with the wheel.
+export async function clickControl(page, label) {
+  const vp = page.viewportSize();
+  for (let i = 0; i < 60; i++) {
+    const c = await findControl(page, label);
+    const [x, y] = [(c.rect[0] + c.rect[2]) / 2, (c.rect[1] + c.rect[3]) / 2];
+    // Still moving (a smooth scroll): look again.
+    const again = await findControl(page, label);
+    if (Math.abs(again.rect[1] - c.rect[1]) > 0.5) continue;
+    if (y > 6 && y < vp.height - 6) {
+      // Hover first, for a frame, as a hand does; then press and release.
+      await page.mouse.move(x, y);
+      await sleep(100);
+      await page.mouse.down();
+      await page.mouse.up();
+      return;
+    }
+    await page.mouse.move(Math.max(5, x), vp.height / 2);
+    await page.mouse.wheel(0, Math.max(-500, Math.min(500, y - vp.height / 2)));
+    await sleep(150);
+  }
+  throw new Error(`"${label}" did not scroll into view`);
 }

@@ -171,53 +171,60 @@ fn gains_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             .changed();
         changed |= ui.radio_value(&mut g.mode, Mode::Rate, "rates").changed();
     });
-    ui.label(RichText::new("each row: roll, pitch, yaw").small());
-    let mut row3 = |ui: &mut egui::Ui, label: &str, hint: &str, v: &mut [f64; 3], speed: f64| {
-        ui.horizontal(|ui| {
+    // One row per gain, one column per axis, the axes named above the columns.
+    let rows: [(&str, &str, &mut [f64; 3], f64); 5] = [
+        (
+            "attitude P 1/s",
+            "rate setpoint per rad of attitude error",
+            &mut g.attitude_p_per_s,
+            0.1,
+        ),
+        (
+            "rate P 1/s",
+            "angular acceleration per rad/s of rate error",
+            &mut g.rate_p_per_s,
+            0.2,
+        ),
+        (
+            "rate I 1/s²",
+            "angular acceleration per rad of integrated rate error",
+            &mut g.rate_i_per_s2,
+            0.2,
+        ),
+        (
+            "rate D",
+            "angular acceleration per rad/s² of measured rate change",
+            &mut g.rate_d,
+            0.01,
+        ),
+        (
+            "max rate °/s",
+            "rate limit per axis; full stick in rate mode, full yaw stick in both",
+            &mut g.max_rate_deg_s,
+            1.0,
+        ),
+    ];
+    egui::Grid::new("gain-rows").num_columns(4).show(ui, |ui| {
+        ui.label("");
+        for axis in crate::physics::Axis::ALL {
+            ui.label(RichText::new(axis.to_string()).weak())
+                .on_hover_text(format!(
+                    "the {axis} axis: body {}",
+                    ["x", "y", "z"][axis.index()]
+                ));
+        }
+        ui.end_row();
+        for (label, hint, v, speed) in rows {
             ui.label(label).on_hover_text(hint);
             for (x, axis) in v.iter_mut().zip(crate::physics::Axis::ALL) {
                 changed |= ui
                     .add(egui::DragValue::new(x).speed(speed).range(0.0..=1.0e4))
-                    .on_hover_text(format!("{label}, {axis}"))
+                    .on_hover_text(format!("{label}, {axis}: {hint}"))
                     .changed();
             }
-        });
-    };
-    row3(
-        ui,
-        "attitude P 1/s",
-        "rate setpoint per rad of attitude error (roll, pitch, yaw)",
-        &mut g.attitude_p_per_s,
-        0.1,
-    );
-    row3(
-        ui,
-        "rate P 1/s",
-        "angular acceleration per rad/s of rate error",
-        &mut g.rate_p_per_s,
-        0.2,
-    );
-    row3(
-        ui,
-        "rate I 1/s²",
-        "angular acceleration per rad of integrated rate error",
-        &mut g.rate_i_per_s2,
-        0.2,
-    );
-    row3(
-        ui,
-        "rate D",
-        "angular acceleration per rad/s² of measured rate change",
-        &mut g.rate_d,
-        0.01,
-    );
-    row3(
-        ui,
-        "max rate °/s",
-        "rate limit per axis; full stick in rate mode, full yaw stick in both",
-        &mut g.max_rate_deg_s,
-        1.0,
-    );
+            ui.end_row();
+        }
+    });
     let mut one =
         |ui: &mut egui::Ui, label: &str, v: &mut f64, range: std::ops::RangeInclusive<f64>| {
             changed |= ui.add(egui::Slider::new(v, range).text(label)).changed();

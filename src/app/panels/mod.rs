@@ -5,6 +5,7 @@
 pub mod compare;
 pub mod effectiveness;
 pub mod flight;
+pub mod motors;
 pub mod plots;
 pub mod px4;
 pub mod sweep;
@@ -21,6 +22,34 @@ use crate::app::view::camera::OrbitCamera;
 use crate::app::view::scene::SceneOptions;
 use crate::app::Action;
 
+/// Explanatory text at the body size in a readable grey (not egui's small weak text).
+pub fn help(ui: &mut egui::Ui, text: impl Into<String>) -> egui::Response {
+    ui.label(RichText::new(text).color(Color32::from_gray(185)))
+}
+
+/// A slider that moves a tenth as fast while Shift is held (fine adjustment).
+pub fn fine_slider(
+    ui: &mut egui::Ui,
+    value: &mut f64,
+    range: std::ops::RangeInclusive<f64>,
+    text: impl Into<egui::WidgetText>,
+) -> egui::Response {
+    let before = *value;
+    let fine = ui.input(|i| i.modifiers.shift);
+    let width = f64::from(ui.spacing().slider_width).max(1.0);
+    let (lo, hi) = (*range.start(), *range.end());
+    let mut response = ui.add(egui::Slider::new(value, range).text(text));
+    if fine && response.dragged() {
+        let per_px = (hi - lo) / width;
+        let fine_value = (before + f64::from(response.drag_delta().x) * per_px * 0.1).clamp(lo, hi);
+        *value = fine_value;
+        if fine_value != before {
+            response.mark_changed();
+        }
+    }
+    response
+}
+
 /// What the 3D view shows.
 pub fn view_options_ui(ui: &mut egui::Ui, camera: &mut OrbitCamera, scene: &mut SceneOptions) {
     ui.checkbox(&mut camera.follow, "follow the vehicle");
@@ -35,13 +64,20 @@ pub fn view_options_ui(ui: &mut egui::Ui, camera: &mut OrbitCamera, scene: &mut 
 pub fn share_ui(ui: &mut egui::Ui, live: &LiveSim, actions: &mut Vec<Action>) {
     ui.label(
         RichText::new(
-            "The page URL holds the configuration; drop a scenario .toml onto the window to open it.",
+            "The page URL holds the configuration; the copied link also holds the flight mode, \
+             the compared presets, the camera and the open sections. Drop a scenario .toml onto \
+             the window, or open one, to fly it.",
         )
         .small(),
     );
-    if ui.button("Copy share link").clicked() {
-        actions.push(Action::CopyShareLink);
-    }
+    ui.horizontal_wrapped(|ui| {
+        if ui.button("Copy share link").clicked() {
+            actions.push(Action::CopyShareLink);
+        }
+        if ui.button("Open a file…").clicked() {
+            actions.push(Action::PickFile);
+        }
+    });
     if ui.button("Download scenario .toml").clicked() {
         actions.push(match live.scenario_toml() {
             Ok(text) => Action::Download {

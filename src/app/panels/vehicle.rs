@@ -4,7 +4,8 @@
 use egui::{Color32, RichText};
 
 use crate::app::live::{LiveSim, WATCH_AFTER_INPUT_S};
-use crate::app::panels::RED;
+use crate::app::panels::{fine_slider, help, RED};
+use crate::app::sections::Sections;
 
 /// The two tilt angles of a motor: their symbol and what they mean.
 const TILTS: [(&str, &str); 2] = [
@@ -30,7 +31,7 @@ pub fn run_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     ui.label(RichText::new("Tilted-motor quadcopter, live").weak());
     ui.separator();
 
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         let label = if live.paused { "Run" } else { "Pause" };
         if ui.button(label).clicked() {
             live.paused = !live.paused;
@@ -82,7 +83,7 @@ pub fn run_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
 pub fn preset_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     let mut config = live.config.clone();
     let mut changed = false;
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Preset");
         for p in Preset::ALL {
             if ui
@@ -124,14 +125,14 @@ pub fn preset_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
 }
 
 /// The paper's manoeuvres, replayed from trim, and the last peak rate.
-pub fn manoeuvres_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
-    ui.collapsing("Manoeuvres (paper, from trim)", |ui| {
-        ui.label(
-            RichText::new(format!(
+pub fn manoeuvres_ui(ui: &mut egui::Ui, live: &mut LiveSim, sections: &mut Sections) {
+    sections.show(ui, "Manoeuvres (paper, from trim)", false, |ui| {
+        help(
+            ui,
+            format!(
                 "Each flies from trim and stops {WATCH_AFTER_INPUT_S} s after its input; \
                  what it sets is given back afterwards."
-            ))
-            .small(),
+            ),
         );
         ui.horizontal_wrapped(|ui| {
             for e in Experiment::MANOEUVRES {
@@ -162,81 +163,11 @@ pub fn manoeuvres_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
 }
 
 /// Motor speeds, tilts and spins, the vehicle and its options.
-pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
+pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim, sections: &mut Sections) {
     let mut config = live.config.clone();
     let mut changed = false;
-    let stabilised = live.stabilised();
-    ui.collapsing("Motor speeds", |ui| {
-        if stabilised {
-            ui.label(
-                RichText::new("The controller commands the motors now.")
-                    .small()
-                    .weak(),
-            );
-            ui.disable();
-        }
-        if ui.button("Trim (hover level and still)").clicked() {
-            live.trim();
-            config = live.config.clone();
-        }
-        match live.main.trim() {
-            Ok(trim) => {
-                // Offsets from the trim speeds: 0 is hover, level and still.
-                let trim = trim.to_vec();
-                let commands = config.rpm_commands();
-                let mut offsets: Vec<f64> =
-                    commands.iter().zip(&trim).map(|(c, t)| c - t).collect();
-                let mut all = offsets.iter().sum::<f64>() / offsets.len().max(1) as f64;
-                let all_before = all;
-                let mut moved = ui
-                    .add(
-                        egui::Slider::new(&mut all, -3000.0..=3000.0)
-                            .text("all motors Δrpm from trim"),
-                    )
-                    .changed();
-                if moved {
-                    for o in &mut offsets {
-                        *o += all - all_before;
-                    }
-                }
-                for (i, o) in offsets.iter_mut().enumerate() {
-                    moved |= ui
-                        .add(
-                            egui::Slider::new(o, -3000.0..=3000.0)
-                                .text(format!("M{} Δrpm from trim", i + 1)),
-                        )
-                        .on_hover_text(format!("M{} trims at {:.0} rpm", i + 1, trim[i]))
-                        .changed();
-                }
-                if moved {
-                    let rpm: Vec<f64> = trim
-                        .iter()
-                        .zip(&offsets)
-                        .map(|(t, o)| (t + o).max(0.0))
-                        .collect();
-                    config.set_rpm_commands(&rpm);
-                    changed = true;
-                }
-            }
-            Err(e) => {
-                ui.colored_label(RED, format!("no trim ({e}): speeds from the base"));
-                changed |= ui
-                    .add(egui::Slider::new(&mut config.base_rpm, 0.0..=12000.0).text("base rpm"))
-                    .changed();
-                for (i, m) in config.motors.iter_mut().enumerate() {
-                    changed |= ui
-                        .add(
-                            egui::Slider::new(&mut m.delta_rpm, -3000.0..=3000.0)
-                                .text(format!("M{} Δrpm", i + 1)),
-                        )
-                        .changed();
-                }
-            }
-        }
-    });
-    egui::CollapsingHeader::new("Tilts and spins")
-        .default_open(true)
-        .show(ui, |ui| {
+    changed |= crate::app::panels::motors::motor_speeds_ui(ui, live, &mut config, sections);
+    sections.show(ui, "Tilts and spins", true, |ui| {
             for (i, m) in config.motors.iter_mut().enumerate() {
                 ui.horizontal(|ui| {
                     ui.label(format!("M{}", i + 1));
@@ -255,17 +186,13 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
                     }
                 });
                 for (tilt, (name, hint)) in m.tilt_deg.iter_mut().zip(TILTS) {
-                    changed |= ui
-                        .add(
-                            egui::Slider::new(tilt, -45.0..=45.0)
-                                .text(format!("M{} {name}°", i + 1)),
-                        )
-                        .on_hover_text(hint)
+                    changed |= fine_slider(ui, tilt, -45.0..=45.0, format!("M{} {name}°", i + 1))
+                        .on_hover_text(format!("{hint}; hold Shift for fine adjustment"))
                         .changed();
                 }
             }
         });
-    ui.collapsing("Vehicle", |ui| {
+    sections.show(ui, "Vehicle", false, |ui| {
         changed |= ui
             .add(egui::Slider::new(&mut config.mass_kg, 0.2..=5.0).text("mass kg"))
             .changed();
@@ -321,7 +248,7 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
                     &mut o.model.rotor_drag_n_per_m_s_per_rev_s,
                     0.0..=0.005,
                     "rotor drag N/(m/s)/(rev/s)",
-                    "each rotor: F = -c n v⊥ at its hub, v⊥ the airspeed across its axis",
+                    "each rotor: F = -c n v_perp at its hub, v_perp the airspeed across its axis",
                 );
                 for (k, axis) in ["north", "east", "down"].iter().enumerate() {
                     slider(

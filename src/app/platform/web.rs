@@ -115,3 +115,60 @@ pub fn gamepad_sticks() -> Option<Sticks> {
     }
     None
 }
+
+/// In the browser the page's own file chooser is used; nothing is drawn.
+pub struct FilePicker;
+
+impl FilePicker {
+    /// Opens the browser's file chooser (scenario .toml or CSV); the chosen
+    /// file is read asynchronously into `slot`, as a dropped one is.
+    pub fn open(slot: &DroppedFiles, ctx: &egui::Context) -> Result<Option<Self>, AppError> {
+        use wasm_bindgen::closure::Closure;
+        let failed = |e: JsValue| AppError::Platform(format!("no file chooser: {e:?}"));
+        let document = web_sys::window()
+            .and_then(|w| w.document())
+            .ok_or_else(|| AppError::Platform("no document".into()))?;
+        let input = document
+            .create_element("input")
+            .map_err(failed)?
+            .dyn_into::<web_sys::HtmlInputElement>()
+            .map_err(|_| AppError::Platform("no file input".into()))?;
+        input.set_type("file");
+        input.set_accept(".toml,.csv,text/csv,text/plain");
+        // In the page (hidden) while it is open, as browsers and tools expect.
+        input.set_hidden(true);
+        if let Some(body) = document.body() {
+            body.append_child(&input).map_err(failed)?;
+        }
+        let slot = slot.clone();
+        let ctx = ctx.clone();
+        let target = input.clone();
+        let on_change = Closure::once_into_js(move || {
+            target.remove();
+            let Some(file) = target.files().and_then(|f| f.get(0)) else {
+                return;
+            };
+            let name = file.name();
+            wasm_bindgen_futures::spawn_local(async move {
+                let text = wasm_bindgen_futures::JsFuture::from(file.text())
+                    .await
+                    .map_err(|e| AppError::Platform(format!("{name}: {e:?}")))
+                    .and_then(|t| {
+                        t.as_string()
+                            .ok_or_else(|| AppError::Platform(format!("{name}: not text")))
+                    })
+                    .map(String::into_bytes);
+                slot.lock().map(|mut v| v.push((name, text))).ok();
+                ctx.request_repaint();
+            });
+        });
+        input.set_onchange(Some(on_change.unchecked_ref()));
+        input.click();
+        Ok(None)
+    }
+
+    /// Never drawn in the browser.
+    pub fn ui(&mut self, _ctx: &egui::Context, _slot: &DroppedFiles) -> bool {
+        false
+    }
+}

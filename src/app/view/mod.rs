@@ -30,14 +30,23 @@ pub fn build_mesh(live: &LiveSim, opts: &SceneOptions) -> scene::Mesh {
         state,
         live.motor_outputs(),
         opts,
-        false,
+        None,
     );
     for (i, g) in live.ghosts.iter().enumerate() {
         let mut s = *g.state();
         if opts.ghosts_side_by_side {
             s.position_nav_m += ghost_offset_nav_m(i);
         }
-        scene::add_vehicle(&mut mesh, g.vehicle(), &s, g.motor_outputs(), opts, true);
+        let c = crate::app::panels::plots::ghost_colour(i).to_normalized_gamma_f32();
+        let tint = [c[0], c[1], c[2], 0.7];
+        scene::add_vehicle(
+            &mut mesh,
+            g.vehicle(),
+            &s,
+            g.motor_outputs(),
+            opts,
+            Some(tint),
+        );
     }
     if opts.show_grid {
         let around = render_from_nav(state.position_nav_m);
@@ -145,12 +154,13 @@ pub fn scene_ui(
         egui::FontId::monospace(12.0),
         Color32::from_gray(210),
     );
+    scene_key(&painter, rect, live, scene);
     if let Some(dropped_s) = live.recently_behind() {
         // A passing notice over the view (it goes 3 s of flight after the
         // last drop), so the panel's layout does not move under the pointer.
         painter.text(
-            rect.left_bottom() + egui::vec2(8.0, -8.0),
-            egui::Align2::LEFT_BOTTOM,
+            rect.left_top() + egui::vec2(8.0, 26.0),
+            egui::Align2::LEFT_TOP,
             format!(
                 "frames came too slowly for real time: {dropped_s:.2} s of flight skipped \
                  ({:.1} s in all); the physics itself is unchanged",
@@ -158,6 +168,59 @@ pub fn scene_ui(
             ),
             egui::FontId::proportional(13.0),
             Color32::from_rgb(230, 160, 0),
+        );
+    }
+}
+
+/// What the colours and lines of the 3D view mean, in its bottom-right corner.
+fn scene_key(painter: &egui::Painter, rect: egui::Rect, live: &LiveSim, scene: &SceneOptions) {
+    let c = |rgba: [f32; 4]| {
+        let u = |x: f32| (x.clamp(0.0, 1.0) * 255.0).round() as u8;
+        Color32::from_rgb(u(rgba[0]), u(rgba[1]), u(rgba[2]))
+    };
+    let mut rows: Vec<(String, Color32)> = vec![
+        ("― thrust of each motor".into(), c(scene::colors::THRUST)),
+        ("― resultant force".into(), c(scene::colors::RESULTANT)),
+        (
+            "• clockwise rotor (seen from above)".into(),
+            c(scene::colors::ROTOR_CW),
+        ),
+        (
+            "• counter-clockwise rotor".into(),
+            c(scene::colors::ROTOR_CCW),
+        ),
+        (
+            "• nose: the body's +x, forward".into(),
+            c(scene::colors::NOSE),
+        ),
+    ];
+    if scene.show_trail {
+        rows.push((
+            "― flight path: where the centre of gravity went (last 60 s)".into(),
+            c(scene::colors::TRAIL),
+        ));
+    }
+    if scene.show_drag_torque {
+        rows.push((
+            "― drag-torque reaction −s Q d".into(),
+            c(scene::colors::DRAG_TORQUE),
+        ));
+    }
+    for (i, g) in live.ghosts.iter().enumerate() {
+        rows.push((
+            format!("• compared: {}", g.label),
+            crate::app::panels::plots::ghost_colour(i),
+        ));
+    }
+    let font = egui::FontId::proportional(13.0);
+    let line_h = 16.0;
+    for (k, (text, colour)) in rows.iter().rev().enumerate() {
+        painter.text(
+            rect.right_bottom() + egui::vec2(-8.0, -8.0 - line_h * k as f32),
+            egui::Align2::RIGHT_BOTTOM,
+            text,
+            font.clone(),
+            *colour,
         );
     }
 }

@@ -7,6 +7,7 @@ use eframe::egui_wgpu::{self, wgpu};
 use glam::Mat4;
 use wgpu::util::DeviceExt;
 
+#[cfg(not(target_arch = "wasm32"))]
 use crate::app::error::AppError;
 use crate::app::view::scene::{Mesh, Vertex};
 

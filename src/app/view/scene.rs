@@ -35,7 +35,8 @@ pub mod colors {
     pub const AXIS_Z: [f32; 4] = [0.1, 0.3, 0.95, 1.0];
     pub const GRID: [f32; 4] = [0.45, 0.47, 0.5, 1.0];
     pub const TRAIL: [f32; 4] = [0.95, 0.95, 0.95, 1.0];
-    pub const GHOST: [f32; 4] = [0.6, 0.6, 0.9, 0.6];
+    /// The nose marker: red, ahead of the body.
+    pub const NOSE: [f32; 4] = [0.95, 0.15, 0.15, 1.0];
 }
 
 /// What to draw, and the arrow scales.
@@ -252,10 +253,11 @@ pub fn add_vehicle(
     state: &State,
     outputs: &[MotorOutput],
     opts: &SceneOptions,
-    ghost: bool,
+    ghost: Option<[f32; 4]>,
 ) {
     let pose = Pose::from_state(state);
-    let tint = |c: [f32; 4]| if ghost { colors::GHOST } else { c };
+    let tint = |c: [f32; 4]| ghost.unwrap_or(c);
+    let ghost = ghost.is_some();
     mesh.body_box(
         &pose,
         DVec3::ZERO,
@@ -366,17 +368,30 @@ pub fn add_vehicle(
         }
     }
     let centre = pose.point(DVec3::ZERO);
+    // The nose: a red cone ahead of the body along +x, on every vehicle
+    // (a ghost's in its colour), so the front is never in doubt.
+    let nose_from = pose.point(DVec3::new(0.035, 0.0, 0.0));
+    let nose_to = pose.point(DVec3::new(0.085, 0.0, 0.0));
+    mesh.arrow(nose_from, nose_to, 0.012, tint(colors::NOSE));
     if !ghost {
+        if !opts.show_axes {
+            // With the body axes on, "x fwd" names the front.
+            mesh.labels
+                .push((pose.point(DVec3::new(0.11, 0.0, -0.02)), "nose".to_owned()));
+        }
         let f = pose.dir(resultant) * opts.resultant_scale_m_per_n;
         mesh.arrow(centre, centre + f, 0.008, colors::RESULTANT);
     }
     if opts.show_axes && !ghost {
-        for (axis, color) in [
-            (DVec3::X, colors::AXIS_X),
-            (DVec3::Y, colors::AXIS_Y),
-            (DVec3::Z, colors::AXIS_Z),
+        for (axis, color, name) in [
+            (DVec3::X, colors::AXIS_X, "x fwd"),
+            (DVec3::Y, colors::AXIS_Y, "y right"),
+            (DVec3::Z, colors::AXIS_Z, "z down"),
         ] {
-            mesh.arrow(centre, centre + pose.dir(axis) * 0.12, 0.003, color);
+            let tip = centre + pose.dir(axis) * 0.12;
+            mesh.arrow(centre, tip, 0.003, color);
+            mesh.labels
+                .push((centre + pose.dir(axis) * 0.15, name.to_owned()));
         }
     }
 }

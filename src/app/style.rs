@@ -1,0 +1,54 @@
+//! The app's look: one font, text sizes readable on a projector at 100 %.
+
+use std::sync::Arc;
+
+/// Fonts and text sizes for the whole app; no animations (the tests step frames).
+pub fn apply(ctx: &egui::Context) {
+    ctx.set_theme(egui::Theme::Dark);
+    ctx.set_fonts(fonts());
+    let mut style = (*ctx.global_style()).clone();
+    style.animation_time = 0.0;
+    use egui::{FontFamily::Proportional, FontId, TextStyle};
+    for (text_style, size) in [
+        (TextStyle::Small, 11.5),
+        (TextStyle::Body, 13.5),
+        (TextStyle::Button, 13.5),
+        (TextStyle::Heading, 19.0),
+    ] {
+        style
+            .text_styles
+            .insert(text_style, FontId::new(size, Proportional));
+    }
+    style.text_styles.insert(
+        TextStyle::Monospace,
+        FontId::new(12.5, egui::FontFamily::Monospace),
+    );
+    // Weak (explanatory) text a clear grey, not egui's 60 % of the text colour.
+    style.visuals.weak_text_color = Some(egui::Color32::from_gray(175));
+    ctx.set_global_style(style);
+}
+
+/// One text font (Ubuntu Light, as egui ships it) plus egui's small icon font.
+/// egui's full default set adds emoji and monospace fonts worth about 1 MB to
+/// the web download; the app needs neither.
+pub fn fonts() -> egui::FontDefinitions {
+    let mut fonts = egui::FontDefinitions::empty();
+    fonts.font_data.insert(
+        "ubuntu-light".into(),
+        Arc::new(egui::FontData::from_static(include_bytes!(
+            "../../assets/fonts/Ubuntu-Light.ttf"
+        ))),
+    );
+    fonts.font_data.insert(
+        "egui-icons".into(),
+        Arc::new(egui::FontData::from_static(include_bytes!(
+            "../../assets/fonts/egui-icons.ttf"
+        ))),
+    );
+    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+        fonts
+            .families
+            .insert(family, vec!["ubuntu-light".into(), "egui-icons".into()]);
+    }
+    fonts
+}
