@@ -507,7 +507,9 @@ impl eframe::App for TiltlabApp {
             .default_size(310.0_f32.min(0.45 * width))
             .size_range(200.0_f32.min(0.45 * width)..=0.45 * width)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical()
+                // Both ways: what is wider than the panel scrolls sideways
+                // instead of widening it (drag the edge to widen it).
+                egui::ScrollArea::both()
                     .auto_shrink([false, false])
                     .show(ui, |ui| self.side_panel_ui(ui));
             })

@@ -423,3 +423,47 @@ fn every_symbol_and_gain_axis_has_a_tooltip() {
         );
     }
 }
+
+#[test]
+fn the_native_file_picker_opens_a_scenario_from_a_folder() {
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Start exploring").click();
+    h.step();
+    h.get_by_label("Tilts and spins").click();
+    h.step();
+    h.get_by_label("Share and keep").click();
+    h.step();
+    h.get_by_label("Open a file…").click();
+    for _ in 0..4 {
+        h.step();
+    }
+    // The working directory of the tests is the crate root.
+    assert!(
+        h.query_by_label("Cancel").is_some(),
+        "the picker is open ({:?})",
+        h.state().live.notice
+    );
+    assert!(
+        h.query_by_label("Cargo.toml").is_some(),
+        "the picker lists the folder"
+    );
+    h.get_by_label("assets/").click();
+    h.step();
+    h.step();
+    h.get_by_label("validation/").click();
+    h.step();
+    h.step();
+    assert!(h.query_by_label("bench.csv").is_some());
+    h.get_by_label("vtail.toml").click();
+    for _ in 0..3 {
+        h.step();
+    }
+    assert!(h.query_by_label("Cancel").is_none(), "the picker closes");
+    let app = h.state();
+    assert!(app.live.notice.is_none(), "{:?}", app.live.notice);
+    assert_eq!(
+        app.live.config.preset.map_or("custom", |p| p.key()),
+        "vtail"
+    );
+}

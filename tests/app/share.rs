@@ -83,6 +83,23 @@ proptest! {
         if let Err(e) = LiveConfig::from_fragment(&s) {
             prop_assert!(e.to_string().starts_with("share link"), "{e}");
         }
+        if let Err(e) = tiltlab::app::share::ShareView::from_fragment(&s) {
+            prop_assert!(e.to_string().starts_with("share link"), "{e}");
+        }
+    }
+
+    #[test]
+    fn mutated_views_never_panic(k in 0usize..400, c in any::<char>()) {
+        use tiltlab::app::share::ShareView;
+        let view = ShareView { stabilised: true, compare: vec![Preset::Normal], camera: Some(Default::default()), open_panels: vec!["View".into()] };
+        let good = view.fragment(&LiveConfig::preset(Preset::VTail));
+        let mut chars: Vec<char> = good.chars().collect();
+        let k = k % chars.len();
+        chars[k] = c;
+        let s: String = chars.into_iter().collect();
+        if let Ok(Some(v)) = ShareView::from_fragment(&s) {
+            prop_assert!(v.check().is_ok());
+        }
     }
 
     #[test]
@@ -157,4 +174,70 @@ fn unknown_option_keys_are_refused_by_name() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("wind_nav_m_s"), "{e}");
+}
+
+#[test]
+fn the_view_part_round_trips_and_old_links_have_none() {
+    use tiltlab::app::share::ShareView;
+    use tiltlab::app::view::camera::OrbitCamera;
+    let config = LiveConfig::preset(Preset::VTail);
+    let view = ShareView {
+        stabilised: true,
+        compare: vec![Preset::Normal, Preset::Dihedral],
+        camera: Some(OrbitCamera {
+            yaw_rad: 1.25,
+            distance_m: 3.5,
+            ..OrbitCamera::default()
+        }),
+        open_panels: vec!["Flight mode".into(), "Compare configurations".into()],
+    };
+    let frag = view.fragment(&config);
+    assert!(frag.starts_with(&config.to_fragment()));
+    assert_eq!(ShareView::from_fragment(&frag).unwrap(), Some(view));
+    // The configuration part reads the same with or without the view.
+    assert_eq!(
+        LiveConfig::from_fragment(&frag).unwrap(),
+        Some(config.clone())
+    );
+    assert_eq!(
+        ShareView::from_fragment(&config.to_fragment()).unwrap(),
+        None
+    );
+}
+
+#[test]
+fn a_hostile_view_is_refused_by_name() {
+    use tiltlab::app::share::ShareView;
+    let base = LiveConfig::preset(Preset::Normal).to_fragment();
+    let enc = |json: &str| {
+        json.bytes()
+            .map(|b| format!("%{b:02X}"))
+            .collect::<String>()
+    };
+    for (json, field) in [
+        (
+            r#"{"compare":["normal","dihedral","vtail"]}"#,
+            "view.compare",
+        ),
+        (r#"{"open_panels":["<script>"]}"#, "view.open_panels[0]"),
+        (
+            r#"{"camera":{"target":[0,0,0],"yaw_rad":0,"pitch_rad":0,"distance_m":0,"fov_y_rad":0.7,"follow":true}}"#,
+            "view.camera.distance_m",
+        ),
+        (
+            r#"{"camera":{"target":[1e30,0,0],"yaw_rad":0,"pitch_rad":0,"distance_m":2,"fov_y_rad":0.7,"follow":true}}"#,
+            "view.camera.target[0]",
+        ),
+        (r#"{"stabilised":"yes"}"#, "view.stabilised"),
+        (r#"{"zoom":2}"#, "view"),
+    ] {
+        let e = ShareView::from_fragment(&format!("{base}&view={}", enc(json)))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(field), "{json}: {e}");
+    }
+    let e = ShareView::from_fragment(&format!("{base}&other=1"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("&view="), "{e}");
 }
