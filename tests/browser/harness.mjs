@@ -49,10 +49,14 @@ export async function serveDist() {
 }
 
 /// Headless Chromium for the chosen backend.
-export function launch() {
+/// `extraArgs`: more Chromium flags (e.g. `--force-device-scale-factor=1.5`, a
+/// display at 150 %, as browser zoom gives; Playwright's `deviceScaleFactor`
+/// emulation reports the canvas's device-pixel size as its CSS size, so eframe
+/// would scale twice).
+export function launch(extraArgs = []) {
   return chromium.launch({
     executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    args: [...COMMON, ...BACKEND_ARGS[BACKEND]],
+    args: [...COMMON, ...BACKEND_ARGS[BACKEND], ...extraArgs],
   });
 }
 
@@ -100,7 +104,7 @@ export async function findControl(page, label) {
 
 /// Clicks the control labelled `label` with the mouse, scrolling it into view with the wheel.
 export async function clickControl(page, label) {
-  const vp = page.viewportSize();
+  const vp = page.viewportSize() || await page.evaluate(() => ({ width: innerWidth, height: innerHeight }));
   for (let i = 0; i < 60; i++) {
     const c = await findControl(page, label);
     const [x, y] = [(c.rect[0] + c.rect[2]) / 2, (c.rect[1] + c.rect[3]) / 2];

@@ -1,6 +1,7 @@
 // The layout at the sizes a lecturer and a student meet: 1024x768,
 // 1280x800, 1920x1080, and 1280x800 at 150 % browser zoom (a CSS viewport
-// of 853x533 at 1.5 device pixels per CSS pixel), then the app's own UI
+// of 853x533 at 1.5 device pixels per CSS pixel, in a browser started at
+// that scale), then the app's own UI
 // scale at 150 %. At each, with the welcome up and with sections opened:
 // the 3D view keeps at least half the width, the side panel does not grow
 // as sections open, the plots sit below the view without overlapping it.
@@ -12,14 +13,18 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { out, BACKEND, serveDist, launch, openApp, closeAll, sleep, clickControl } from './harness.mjs';
 
-let server, browser, url;
+let server, browser, zoomed, url;
 
 before(async () => {
   ({ server, url } = await serveDist());
   browser = await launch();
+  zoomed = await launch(['--force-device-scale-factor=1.5', '--window-size=853,533']);
 });
 
-after(() => closeAll(browser, server));
+after(async () => {
+  await zoomed?.close();
+  await closeAll(browser, server);
+});
 
 const SIZES = [
   { name: '1024x768', width: 1024, height: 768, scale: 1 },
@@ -42,18 +47,25 @@ function check(l, what) {
   assert.ok(width(l.side_panel) <= 0.45 * w + 2, `${what}: the side panel is ${width(l.side_panel)} of ${w}`);
   assert.equal(overlap(l.view, l.side_panel), 0, `${what}: the view and the side panel overlap`);
   assert.equal(overlap(l.view, l.plots), 0, `${what}: the view and the plots overlap`);
-  assert.ok(l.plots[3] - l.plots[1] > 150, `${what}: the plots are ${l.plots[3] - l.plots[1]} px high`);
+  assert.ok(l.plots[3] - l.plots[1] > 150, `${what}: the plots are ${l.plots[3] - l.plots[1]} px high: ${JSON.stringify(l)}`);
 }
 
 for (const size of SIZES) {
   test(`layout at ${size.name} (${BACKEND})`, async () => {
-    const context = await browser.newContext({ viewport: { width: size.width, height: size.height }, deviceScaleFactor: size.scale });
+    const b = size.scale === 1 ? browser : zoomed;
+    // The zoomed browser's window is the viewport (no emulation: its own scale).
+    const context = await b.newContext(size.scale === 1 ? { viewport: { width: size.width, height: size.height } } : { viewport: null });
     const page = await context.newPage();
     const errors = [];
     await openApp(page, url, errors, { keepWelcome: true });
     await sleep(300);
     let l = await page.evaluate(() => window.tiltlab.layout());
     assert.equal(l.help_open, true);
+    const dpr = await page.evaluate(() => window.devicePixelRatio);
+    assert.equal(dpr, size.scale, 'the display scale');
+    // egui's points are CSS pixels at UI scale 100 %.
+    const inner = await page.evaluate(() => window.innerWidth);
+    assert.ok(Math.abs(width(l.window) - inner) < 2, `egui sees ${width(l.window)} of ${inner} CSS px`);
     check(l, `${size.name}, welcome up`);
     fs.mkdirSync(out, { recursive: true });
     await page.screenshot({ path: path.join(out, `layout-${size.name}-${BACKEND}.png`) });
