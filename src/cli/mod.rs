@@ -15,6 +15,7 @@ macro_rules! outln {
     }};
 }
 
+mod analyse;
 mod bench;
 mod csv_out;
 mod paper;
@@ -112,6 +113,8 @@ enum Command {
         #[command(subcommand)]
         command: Px4Command,
     },
+    /// Trim, rank, authority, ACAI (Du et al. 2015), hover power and thrust-to-weight of a scenario's vehicle.
+    Analyse(analyse::Args),
     /// Propeller data tools.
     Propeller {
         #[command(subcommand)]
@@ -178,6 +181,17 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 );
                 if let Some(stop) = &s.stopped {
                     outln!("the simulation stopped early: {stop}");
+                }
+            }
+            Ok(())
+        }
+        Command::Analyse(args) => {
+            let a = analyse::analyse(&args)?;
+            if args.json {
+                outln!("{}", serde_json::to_string(&a).map_err(|e| e.to_string())?);
+            } else {
+                for line in analyse::report(&a) {
+                    outln!("{line}");
                 }
             }
             Ok(())

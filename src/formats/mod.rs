@@ -9,6 +9,7 @@ pub mod error;
 pub mod flight_log;
 pub mod per3;
 pub mod propeller_csv;
+pub mod propeller_library;
 pub mod px4;
 // Shared CSV pieces (lines, header, numbers, comments).
 pub mod run_csv;

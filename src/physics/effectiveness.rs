@@ -6,6 +6,7 @@
 //! of the 6 x N effectiveness matrix is therefore `[d_i; r_i x d_i - s_i k_i d_i]`
 //! (force rows Fx, Fy, Fz, then moment rows L, M, N, all body axes).
 
+use glam::DVec3;
 use nalgebra::DMatrix;
 
 use crate::physics::axes::{Axis, PerAxis};
@@ -19,14 +20,30 @@ pub fn matrix(vehicle: &Vehicle, rpm: &[f64]) -> DMatrix<f64> {
         let k = m
             .propeller
             .torque_to_thrust_m(rpm.get(i).copied().unwrap_or(0.0));
-        let d = m.thrust_dir_body();
-        let moment = m.position_body_m.cross(d) - m.spin.sign() * k * d;
+        let (d, moment) = column(m.position_body_m, m.thrust_dir_body(), m.spin.sign(), k);
         for r in 0..3 {
             a[(r, i)] = d[r];
             a[(r + 3, i)] = moment[r];
         }
     }
     a
+}
+
+/// One motor's column of the effectiveness matrix, per N of thrust: the
+/// force `d` and the moment `r x d - s k d` (N m per N), for a motor at
+/// `position_body_m` with unit thrust direction `thrust_dir_body`, spin sign
+/// `s` and torque-to-thrust ratio `k` (m).
+pub fn column(
+    position_body_m: DVec3,
+    thrust_dir_body: DVec3,
+    spin_sign: f64,
+    torque_to_thrust_m: f64,
+) -> (DVec3, DVec3) {
+    let d = thrust_dir_body;
+    (
+        d,
+        position_body_m.cross(d) - spin_sign * torque_to_thrust_m * d,
+    )
 }
 
 /// Control authority of a geometry at its trim.
@@ -57,9 +74,7 @@ pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f
     let a = matrix(vehicle, trim_rpm);
     let n = vehicle.motors.len();
     let c = DMatrix::from_fn(4, n, |r, k| a[(CONTROL_ROWS[r], k)]);
-    let svd = c.clone().svd(true, true);
-    let tol = 1e-9 * svd.singular_values.max().max(1e-300);
-    let rank = svd.rank(tol);
+    let (pinv, rank) = pseudo_inverse_wide(&c);
     let thrust =
         |m: &crate::physics::vehicle::Motor, rpm: f64| m.propeller.static_thrust_n(rho_kg_m3, rpm);
     let f_trim: Vec<f64> = vehicle
@@ -69,9 +84,6 @@ pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f
         .map(|(m, r)| thrust(m, *r))
         .collect();
     let f_max: Vec<f64> = vehicle.motors.iter().map(|m| thrust(m, max_rpm)).collect();
-    let pinv = svd
-        .pseudo_inverse(tol)
-        .unwrap_or_else(|_| DMatrix::zeros(n, 4));
     let mut moment_n_m = PerAxis::default();
     let mut uncontrollable = Vec::new();
     for axis in Axis::ALL {
@@ -104,6 +116,29 @@ pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f
         rank,
         uncontrollable,
     }
+}
+
+/// Pseudo-inverse and rank of a matrix with few rows (here 4), from the
+/// symmetric eigen-decomposition of `C C^T`: `C^+ = C^T V diag(1/lambda) V^T`
+/// over the eigenvalues above 1e-14 of the largest (singular values above
+/// 1e-7 of the largest). nalgebra's SVD of a non-square matrix loses
+/// accuracy when two singular values nearly coincide, as a hexacopter's roll
+/// and pitch ones do (its pseudo-inverse was off by 1e-2 there).
+pub fn pseudo_inverse_wide(c: &DMatrix<f64>) -> (DMatrix<f64>, usize) {
+    let r = c.nrows();
+    let eig = nalgebra::SymmetricEigen::new(c * c.transpose());
+    let largest = eig.eigenvalues.iter().fold(0.0_f64, |m, l| m.max(*l));
+    let mut inv = DMatrix::zeros(r, r);
+    let mut rank = 0;
+    for k in 0..r {
+        let l = eig.eigenvalues[k];
+        if l > 1e-14 * largest && l > 0.0 {
+            rank += 1;
+            let v = eig.eigenvectors.column(k);
+            inv += (v * v.transpose()) / l;
+        }
+    }
+    (c.transpose() * inv, rank)
 }
 
 /// Shaft power of all motors at speeds `rpm` at rest (J = 0), W: `CP rho n^3 D^5` each.

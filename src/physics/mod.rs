@@ -9,6 +9,7 @@
 //! body b is FRD (x forward, y right, z down) with its origin at the centre
 //! of gravity. Attitude is the unit quaternion `nav_from_body`.
 
+pub mod acai;
 pub mod axes;
 pub mod control;
 pub mod dynamics;

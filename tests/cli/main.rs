@@ -2,6 +2,8 @@
 //! (Built only with the `cli` feature: `required-features` in Cargo.toml.)
 #![allow(clippy::unwrap_used)]
 
+mod analyse;
+
 use std::path::PathBuf;
 use std::process::Command;
 

@@ -4,6 +4,7 @@
 
 mod common;
 
+mod acai;
 mod angular_momentum;
 mod controller;
 mod effectiveness;

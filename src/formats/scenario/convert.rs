@@ -7,7 +7,7 @@ use glam::DVec3;
 
 use super::*;
 use crate::formats::per3::parse_per3;
-use crate::formats::propeller_csv::{self, APC_9X45MR_DIAMETER_M, APC_9X45MR_KEY};
+use crate::formats::propeller_csv;
 use crate::formats::FormatError;
 use crate::physics::control::Setpoint;
 use crate::physics::dynamics::{quat_from_euler, State};
@@ -56,14 +56,12 @@ pub fn propeller_from_file(
         crate::physics::error::positive(&format!("{field}.diameter_m"), d)?;
     }
     if let Some(key) = &p.data {
-        if key != APC_9X45MR_KEY {
-            return Err(invalid(
-                format!("{field}.data"),
-                format!("unknown propeller table `{key}`; known: `{APC_9X45MR_KEY}`"),
-            ));
-        }
-        let mut prop = propeller_csv::apc_9x45mr();
-        prop.diameter_m = p.diameter_m.unwrap_or(APC_9X45MR_DIAMETER_M);
+        // A library table (`apc-SIZE`); its diameter is the name's inches unless given.
+        let mut prop = crate::formats::propeller_library::get(key).map_err(|e| FormatError {
+            key: Some(format!("{field}.data")),
+            ..e
+        })?;
+        prop.diameter_m = p.diameter_m.unwrap_or(prop.diameter_m);
         return Ok(prop);
     }
     if let Some(path) = &p.file {
@@ -125,16 +123,17 @@ pub fn propeller_to_file(p: &Propeller) -> PropellerFile {
         },
         // Exact on purpose: the diameter is left out only when it is the table's
         // own, bit for bit, so that reading the file back gives the same value.
-        #[allow(clippy::float_cmp_const)]
-        PropellerKind::Table(_) if p.name == APC_9X45MR_KEY => PropellerFile {
-            data: Some(p.name.clone()),
-            diameter_m: (p.diameter_m != APC_9X45MR_DIAMETER_M).then_some(p.diameter_m),
-            ..Default::default()
-        },
-        PropellerKind::Table(_) => PropellerFile {
-            file: Some(p.name.clone()),
-            diameter_m: Some(p.diameter_m),
-            ..Default::default()
+        PropellerKind::Table(_) => match crate::formats::propeller_library::entry(&p.name) {
+            Some(e) => PropellerFile {
+                data: Some(p.name.clone()),
+                diameter_m: (p.diameter_m != e.diameter_m).then_some(p.diameter_m),
+                ..Default::default()
+            },
+            None => PropellerFile {
+                file: Some(p.name.clone()),
+                diameter_m: Some(p.diameter_m),
+                ..Default::default()
+            },
         },
     }
 }
