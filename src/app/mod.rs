@@ -9,6 +9,7 @@ pub mod error;
 pub mod frame_history;
 pub mod help;
 pub mod live;
+mod open;
 pub mod panels;
 pub mod platform;
 pub mod sections;
@@ -197,119 +198,6 @@ impl TiltlabApp {
         app
     }
 
-    /// Applies a share link's fragment; a malformed one is refused with a
-    /// notice and the current configuration stays.
-    pub fn open_fragment(&mut self, fragment: &str) {
-        let refused = |e: AppError| format!("{e}; kept the current configuration");
-        // Both parts are read before anything is applied.
-        let view = match share::ShareView::from_fragment(fragment) {
-            Ok(v) => v,
-            Err(e) => {
-                self.live.notice = Some(refused(e));
-                return;
-            }
-        };
-        let opened = match LiveConfig::from_fragment(fragment) {
-            Ok(Some(config)) if config == self.live.config => true,
-            Ok(Some(config)) => self.open_config("share link", Ok(config)),
-            Ok(None) => true,
-            Err(e) => {
-                self.live.notice = Some(refused(e));
-                false
-            }
-        };
-        if let (true, Some(v)) = (opened, view) {
-            self.apply_view(v);
-        }
-    }
-
-    /// A share link's view: flight mode, compared presets, camera, open sections.
-    fn apply_view(&mut self, v: share::ShareView) {
-        let live = &mut self.live;
-        let result = (|| {
-            live.ghosts.clear();
-            for p in &v.compare {
-                live.add_ghost(
-                    p.label(),
-                    Some(*p),
-                    p.vehicle(&crate::formats::propeller_csv::apc_9x45mr()),
-                )?;
-            }
-            live.set_stabilised(v.stabilised)
-        })();
-        if let Err(e) = result {
-            self.live.notice = Some(format!("share link: {e}"));
-        }
-        if let Some(c) = v.camera {
-            self.camera = c;
-        }
-        self.sections.set_open(&v.open_panels);
-    }
-
-    /// What a share link carries beside the configuration, as things are now.
-    pub fn share_view(&self) -> share::ShareView {
-        share::ShareView {
-            stabilised: self.live.stabilised(),
-            compare: self.live.ghosts.iter().filter_map(|g| g.preset).collect(),
-            camera: Some(self.camera),
-            open_panels: self.sections.open_now(),
-        }
-    }
-
-    /// Opens a dropped or chosen scenario file.
-    pub fn open_scenario_text(&mut self, name: &str, text: &str) {
-        let scenario = crate::formats::scenario::ScenarioFile::from_toml(text)
-            .and_then(|f| f.to_scenario(None))
-            .map_err(AppError::from);
-        self.open_scenario(name, scenario);
-    }
-
-    /// Opens a scenario (from a file, a paste or a PX4 import) as the configuration.
-    pub fn open_scenario(&mut self, source: &str, scenario: Result<Scenario, AppError>) {
-        let config = scenario.and_then(|sc| LiveConfig::from_scenario(&sc));
-        self.open_config(source, config);
-    }
-
-    /// The one way a configuration is replaced (share link, scenario file,
-    /// PX4 import, saved session): checked as a whole, then flown from rest
-    /// with the time scale, the controller gains and the compared
-    /// configurations kept; refused with a notice naming `source`, keeping
-    /// the current one.
-    /// True when it was opened.
-    pub fn open_config(&mut self, source: &str, config: Result<LiveConfig, AppError>) -> bool {
-        match config.and_then(|c| self.live.open(c)) {
-            Ok(()) => true,
-            Err(e) => {
-                self.live.notice = Some(format!("{source}: {e}; kept the current configuration"));
-                false
-            }
-        }
-    }
-
-    fn restore(&mut self, s: Session) {
-        self.welcome_seen = s.welcome_seen;
-        self.help.open = !s.welcome_seen;
-        if let Some(z) = s.ui_scale.filter(|z| z.is_finite()) {
-            self.ctx.set_zoom_factor(z.clamp(0.5, 3.0));
-        }
-        if let Err(e) = self.live.set_gains(s.gains) {
-            self.live.notice = Some(format!(
-                "saved controller gains refused ({e}); defaults used"
-            ));
-        }
-        match self.live.open(s.config) {
-            Ok(()) => {
-                self.camera = s.camera;
-                self.scene = s.scene;
-            }
-            Err(e) => {
-                self.live.notice = Some(format!(
-                    "the saved session was refused ({e}); started fresh"
-                ))
-            }
-        }
-    }
-
     /// Asks for a new frame (after the embedding API changed something while
     /// the app was idle, e.g. paused).
     pub fn request_repaint(&self) {
@@ -339,12 +227,6 @@ impl TiltlabApp {
     /// `window.tiltlab.getState()` as JSON.
     pub fn state_json(&self) -> String {
         self.live.state_json(&self.backend)
-    }
-
-    /// A link that restores the current configuration, flight mode,
-    /// compared presets, camera and open sections.
-    pub fn share_link(&self) -> String {
-        platform::page_link(&self.share_view().fragment(&self.live.config))
     }
 
     /// Carries out what the panels asked for this frame.
@@ -398,30 +280,6 @@ impl TiltlabApp {
                 Err(e) => self.live.notice = Some(format!("{name}: {e}")),
             }
         }
-    }
-
-    /// Keeps the page URL and the configuration in step: a fragment the app
-    /// did not write (a share link opened at start-up or pasted into the
-    /// address bar) is opened, or refused with a notice; then the URL is set
-    /// to the current configuration. Natively there is no URL: nothing to do.
-    fn update_fragment(&mut self) {
-        let Some(hash) = platform::read_fragment() else {
-            return;
-        };
-        if !hash.is_empty() && self.seen_hash.as_deref() != Some(hash.as_str()) {
-            self.open_fragment(&hash);
-            // Whatever came of it, the URL shows the configuration now in use.
-            self.shared_fragment = None;
-        }
-        let fragment = self.live.config.to_fragment();
-        if self.shared_fragment.as_deref() != Some(fragment.as_str()) {
-            if let Err(e) = platform::write_fragment(&fragment) {
-                self.live.notice = Some(e.to_string());
-            }
-            self.shared_fragment = Some(fragment);
-        }
-        // As the browser holds it (it may re-encode what was written).
-        self.seen_hash = platform::read_fragment();
     }
 
     /// Space runs and pauses, `.` steps (outside text fields).
