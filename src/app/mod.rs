@@ -314,7 +314,9 @@ impl TiltlabApp {
         vehicle::manoeuvres_ui(ui, &mut self.live, s);
         vehicle::edit_ui(ui, &mut self.live, s);
         s.show(ui, "Control effectiveness", false, |ui| {
-            effectiveness::effectiveness_ui(ui, &self.live)
+            effectiveness::effectiveness_ui(ui, &self.live);
+            ui.separator();
+            effectiveness::acai_ui(ui, &self.live);
         });
         s.show(ui, "Compare configurations", false, |ui| {
             compare::compare_ui(ui, &mut self.live, &mut self.scene)

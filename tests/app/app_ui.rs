@@ -96,6 +96,9 @@ fn the_rendered_app_shows_the_thrust_arrows() {
 fn the_effectiveness_panel_shows_the_rank_and_authority() {
     let mut h = harness();
     h.step();
+    // Room in the panel: close the open section above.
+    h.get_by_label("Tilts and spins").click();
+    h.step();
     h.get_by_label("Control effectiveness").click();
     h.step();
     h.step();
@@ -103,6 +106,15 @@ fn the_effectiveness_panel_shows_the_rank_and_authority() {
     h.get_by_label_contains("authority at trim");
     // M1's thrust moment about roll per newton: -r_y = -0.2 N m/N, shown in the grid.
     h.get_by_label("-0.200");
+    // The control authority index: the V-tail can hover with authority to
+    // spare, and not with a motor out (a quad on three motors cannot).
+    h.get_by_label_contains("controllable at hover");
+    assert!(h.query_by_label_contains("not controllable").is_none());
+    h.get_by_role_and_label(egui::accesskit::Role::CheckBox, "M1")
+        .click();
+    h.step();
+    h.step();
+    h.get_by_label_contains("not controllable at hover");
 }
 
 #[test]
