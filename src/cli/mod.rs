@@ -17,6 +17,7 @@ macro_rules! outln {
 
 mod bench;
 mod csv_out;
+mod mix;
 mod paper;
 mod replay;
 
@@ -102,6 +103,8 @@ enum Command {
     },
     /// Replay a flight log through a scenario's vehicle and compare the attitude (paper Section III).
     Replay(replay::Args),
+    /// Motor speeds that make a wanted body moment and thrust about trim (pseudo-inverse, as the controller).
+    Mix(mix::Args),
     /// Write the shipped validation example (scenario, bench table, two logs), generated from the model.
     ReplayExample {
         #[arg(long, default_value = "assets/validation")]
@@ -144,6 +147,7 @@ enum PropellerCommand {
 
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
+        Command::Mix(args) => mix::run(&args),
         Command::Replay(args) => {
             let json = args.json;
             let (s, _) = replay::run(args)?;

@@ -133,6 +133,8 @@ pub(crate) struct MotorHeld {
     pub bracket: RpmBracket,
     /// The table's linear piece around this step's starting J (see [`LinearSegment`]).
     pub segment: LinearSegment,
+    /// The rotor's angular momentum `h = I_mot s 2 pi n d`, body, kg m^2/s.
+    pub momentum_body: DVec3,
 }
 
 /// The vehicle compiled for fast evaluation.
@@ -153,8 +155,6 @@ pub(crate) struct Model {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Held {
     pub motors: Vec<MotorHeld>,
-    /// Sum of the rotors' angular momenta, body, kg m^2/s (constant over a step).
-    pub rotor_momentum_body: DVec3,
     pub force_dist_body_n: DVec3,
     pub torque_dist_body_n_m: DVec3,
 }
@@ -224,7 +224,6 @@ impl Model {
             return;
         }
         held.motors.clear();
-        let mut h = DVec3::ZERO;
         for (m, &r) in self.motors.iter().zip(rpm) {
             let rpm = if r > 0.0 { r } else { 0.0 };
             let n = rpm / 60.0;
@@ -242,10 +241,9 @@ impl Model {
                 },
                 bracket,
                 segment: LinearSegment::EMPTY,
+                momentum_body: (m.h_factor * n) * m.dir_body,
             });
-            h += (m.h_factor * n) * m.dir_body;
         }
-        held.rotor_momentum_body = h;
     }
 
     /// Finds each table motor's linear piece around its J at state `s` (call
@@ -265,8 +263,72 @@ impl Model {
         }
     }
 
-    /// Body-frame wrench of all motors (thrust, drag torque, gyroscopic) at a
-    /// state given by its body airspeed and rates, writing each motor's output.
+    /// One motor's force and moment at a state given by its body airspeed and
+    /// rates, split by mechanism. Every wrench of the model is the sum of these
+    /// (see [`Self::motor_wrench`]), so a breakdown of the moment takes them as they are.
+    /// `ROTOR_DRAG` is whether the rotor-drag option is on (its terms are zero otherwise).
+    #[inline(always)]
+    pub(crate) fn motor_terms<const ROTOR_DRAG: bool>(
+        &self,
+        m: &MotorModel,
+        h: &MotorHeld,
+        air_body_m_s: DVec3,
+        rate_body_rad_s: DVec3,
+    ) -> MotorTerms {
+        // V = (v_b + w x r - wind_b) . d, with (w x r) . d = w . (r x d)  (eq. 12, corrected).
+        let v_axial = air_body_m_s.dot(m.dir_body) + rate_body_rad_s.dot(m.r_cross_d);
+        let j = v_axial * h.inv_n_d; // eq. 7
+        let seg = &h.segment;
+        let c = match &m.prop {
+            PropModel::Table(_) if j >= seg.j_lo && j <= seg.j_hi => Coefficients {
+                ct: seg.ct0 + seg.ct1 * j,
+                cp: seg.cp0 + seg.cp1 * j,
+                below_data: false,
+            },
+            PropModel::Table(t) => t.at_bracket(h.bracket, j),
+            PropModel::Constant { ct, cp } => Coefficients {
+                ct: *ct,
+                cp: *cp,
+                below_data: false,
+            },
+        };
+        let thrust = c.ct * h.n_sq * m.thrust_factor; // eq. 8
+        let torque = c.cp * h.n_sq * m.torque_factor; // eqs. 9, 10, 15
+        let (rotor_drag_body_n, rotor_drag_n_m) = if ROTOR_DRAG {
+            // Rotor drag: -c n v_perp at the hub, v the hub's airspeed (option, off in the paper).
+            let v_hub = air_body_m_s + rate_body_rad_s.cross(m.position_body_m);
+            let v_perp = v_hub - v_hub.dot(m.dir_body) * m.dir_body;
+            let f = (-self.rotor_drag * h.rpm / 60.0) * v_perp;
+            (f, m.position_body_m.cross(f))
+        } else {
+            (DVec3::ZERO, DVec3::ZERO)
+        };
+        MotorTerms {
+            output: MotorOutput {
+                rpm: h.rpm,
+                j,
+                ct: c.ct,
+                cp: c.cp,
+                thrust_n: thrust,
+                torque_n_m: torque,
+                v_axial_m_s: v_axial,
+                below_data: c.below_data && h.rpm > 0.0,
+            },
+            thrust_body_n: thrust * m.dir_body,
+            // r x (F d) = F (r x d); the paper's eq. 23 prints it with wrong signs.
+            thrust_lever_n_m: thrust * m.r_cross_d,
+            // -s Q d: the drag-torque reaction along the tilted axis.
+            drag_torque_n_m: -(m.spin_sign * torque) * m.dir_body,
+            // -w x h, h this rotor's angular momentum (eqs. 24-26, corrected).
+            gyroscopic_n_m: -rate_body_rad_s.cross(h.momentum_body),
+            rotor_drag_body_n,
+            rotor_drag_n_m,
+        }
+    }
+
+    /// Body-frame wrench of all motors (thrust, drag torque, gyroscopic,
+    /// rotor drag) at a state given by its body airspeed and rates, writing
+    /// each motor's output.
     #[inline(always)]
     pub fn motor_wrench(
         &self,
@@ -275,67 +337,45 @@ impl Model {
         rate_body_rad_s: DVec3,
         outputs: &mut [MotorOutput],
     ) -> Wrench {
-        self.motor_wrench_impl::<true>(held, air_body_m_s, rate_body_rad_s, outputs)
+        self.motor_wrench_impl(held, air_body_m_s, rate_body_rad_s, &mut Outputs(outputs))
     }
 
-    /// [`Self::motor_wrench`]; with `RECORD = false` the per-motor outputs are
-    /// not written (the inner RK4 stages need only the wrench).
+    /// The sum of [`Self::motor_terms`] over the motors, each motor's terms shown to `sink`.
     #[inline(always)]
-    fn motor_wrench_impl<const RECORD: bool>(
+    fn motor_wrench_impl<S: Sink>(
         &self,
         held: &Held,
         air_body_m_s: DVec3,
         rate_body_rad_s: DVec3,
-        outputs: &mut [MotorOutput],
+        sink: &mut S,
+    ) -> Wrench {
+        if self.rotor_drag != 0.0 {
+            self.sum_terms::<true, S>(held, air_body_m_s, rate_body_rad_s, sink)
+        } else {
+            self.sum_terms::<false, S>(held, air_body_m_s, rate_body_rad_s, sink)
+        }
+    }
+
+    #[inline(always)]
+    fn sum_terms<const ROTOR_DRAG: bool, S: Sink>(
+        &self,
+        held: &Held,
+        air_body_m_s: DVec3,
+        rate_body_rad_s: DVec3,
+        sink: &mut S,
     ) -> Wrench {
         let mut force = DVec3::ZERO;
         let mut moment = DVec3::ZERO;
         for (i, (m, h)) in self.motors.iter().zip(&held.motors).enumerate() {
-            // V = (v_b + w x r - wind_b) . d, with (w x r) . d = w . (r x d)  (eq. 12, corrected).
-            let v_axial = air_body_m_s.dot(m.dir_body) + rate_body_rad_s.dot(m.r_cross_d);
-            let j = v_axial * h.inv_n_d; // eq. 7
-            let seg = &h.segment;
-            let c = match &m.prop {
-                PropModel::Table(_) if j >= seg.j_lo && j <= seg.j_hi => Coefficients {
-                    ct: seg.ct0 + seg.ct1 * j,
-                    cp: seg.cp0 + seg.cp1 * j,
-                    below_data: false,
-                },
-                PropModel::Table(t) => t.at_bracket(h.bracket, j),
-                PropModel::Constant { ct, cp } => Coefficients {
-                    ct: *ct,
-                    cp: *cp,
-                    below_data: false,
-                },
-            };
-            let thrust = c.ct * h.n_sq * m.thrust_factor; // eq. 8
-            let torque = c.cp * h.n_sq * m.torque_factor; // eqs. 9, 10, 15
-            force += thrust * m.dir_body;
-            // r x (F d) - s Q d; the gyroscopic term is added once for all rotors below.
-            moment += thrust * m.r_cross_d - (m.spin_sign * torque) * m.dir_body;
-            if self.rotor_drag != 0.0 {
-                // Rotor drag: -c n v_perp at the hub, v the hub's airspeed (option, off in the paper).
-                let v_hub = air_body_m_s + rate_body_rad_s.cross(m.position_body_m);
-                let v_perp = v_hub - v_hub.dot(m.dir_body) * m.dir_body;
-                let f = (-self.rotor_drag * h.rpm / 60.0) * v_perp;
-                force += f;
-                moment += m.position_body_m.cross(f);
+            let t = self.motor_terms::<ROTOR_DRAG>(m, h, air_body_m_s, rate_body_rad_s);
+            force += t.thrust_body_n;
+            moment += t.thrust_lever_n_m + t.drag_torque_n_m + t.gyroscopic_n_m;
+            if ROTOR_DRAG {
+                force += t.rotor_drag_body_n;
+                moment += t.rotor_drag_n_m;
             }
-            if let (true, Some(out)) = (RECORD, outputs.get_mut(i)) {
-                *out = MotorOutput {
-                    rpm: h.rpm,
-                    j,
-                    ct: c.ct,
-                    cp: c.cp,
-                    thrust_n: thrust,
-                    torque_n_m: torque,
-                    v_axial_m_s: v_axial,
-                    below_data: c.below_data && h.rpm > 0.0,
-                };
-            }
+            sink.motor(i, &t);
         }
-        // Gyroscopic moment -w x h, h the sum of the rotors' momenta (eqs. 24-26, corrected).
-        moment -= rate_body_rad_s.cross(held.rotor_momentum_body);
         Wrench {
             force_body_n: force,
             moment_body_n_m: moment,
@@ -345,32 +385,33 @@ impl Model {
     /// The state derivative (eqs. 5, 6, 20-22, 27), writing each motor's output.
     #[inline]
     pub fn derivative(&self, s: &State, held: &Held, outputs: &mut [MotorOutput]) -> Deriv {
-        self.derivative_impl::<true>(s, held, outputs)
+        self.derivative_impl(s, held, &mut Outputs(outputs))
     }
 
     /// The state derivative without the per-motor outputs (inner RK4 stages).
     #[inline]
     pub fn derivative_quiet(&self, s: &State, held: &Held) -> Deriv {
-        self.derivative_impl::<false>(s, held, &mut [])
+        self.derivative_impl(s, held, &mut Quiet)
     }
 
+    /// The state derivative, showing `sink` every motor's terms and the body's wrench.
     #[inline(always)]
-    fn derivative_impl<const RECORD: bool>(
-        &self,
-        s: &State,
-        held: &Held,
-        outputs: &mut [MotorOutput],
-    ) -> Deriv {
+    pub(crate) fn derivative_impl<S: Sink>(&self, s: &State, held: &Held, sink: &mut S) -> Deriv {
         let q = s.nav_from_body;
         let body_from_nav = DMat3::from_quat(q).transpose();
         let air_body = body_from_nav * (s.velocity_nav_m_s - self.wind_nav_m_s);
         let w = s.rate_body_rad_s;
-        let motors = self.motor_wrench_impl::<RECORD>(held, air_body, w, outputs);
+        let motors = self.motor_wrench_impl(held, air_body, w, sink);
         let mut force_body = motors.force_body_n + held.force_dist_body_n;
         if self.drag_linear != 0.0 || self.drag_quadratic != 0.0 {
+            // Body drag acts at the centre of gravity: a force, no moment.
             force_body -= (self.drag_linear + self.drag_quadratic * air_body.length()) * air_body;
         }
         let moment_body = motors.moment_body_n_m + held.torque_dist_body_n_m;
+        sink.body(Wrench {
+            force_body_n: force_body,
+            moment_body_n_m: moment_body,
+        });
         let accel_nav = body_from_nav.transpose() * (force_body / self.mass_kg)
             + DVec3::new(0.0, 0.0, self.gravity_m_s2);
         let iw = self.inertia_kg_m2 * w;
@@ -381,6 +422,52 @@ impl Model {
             d_velocity: accel_nav,
             d_attitude,
             d_rate,
+        }
+    }
+}
+
+/// One motor's force and moment at one instant, by mechanism, body axes
+/// (MODEL.md, "Motors": `r x (F d) - s Q d - w x h`, and rotor drag).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct MotorTerms {
+    pub output: MotorOutput,
+    /// Thrust force `F d`, N.
+    pub thrust_body_n: DVec3,
+    /// Thrust moment `r x (F d)`, N m.
+    pub thrust_lever_n_m: DVec3,
+    /// Drag-torque reaction `-s Q d`, N m.
+    pub drag_torque_n_m: DVec3,
+    /// Gyroscopic moment `-w x h`, N m.
+    pub gyroscopic_n_m: DVec3,
+    /// Rotor drag force at the hub (option), N, and its moment `r x f`, N m.
+    pub rotor_drag_body_n: DVec3,
+    pub rotor_drag_n_m: DVec3,
+}
+
+/// What sees the parts of a wrench as the model sums them.
+pub(crate) trait Sink {
+    /// Motor `i`'s terms.
+    fn motor(&mut self, i: usize, terms: &MotorTerms);
+    /// The body's whole wrench (motors, disturbances, body drag), the one the integrator uses.
+    fn body(&mut self, _wrench: Wrench) {}
+}
+
+/// Sees nothing (the inner RK4 stages).
+struct Quiet;
+
+impl Sink for Quiet {
+    #[inline(always)]
+    fn motor(&mut self, _i: usize, _terms: &MotorTerms) {}
+}
+
+/// Writes each motor's output.
+struct Outputs<'a>(&'a mut [MotorOutput]);
+
+impl Sink for Outputs<'_> {
+    #[inline(always)]
+    fn motor(&mut self, i: usize, terms: &MotorTerms) {
+        if let Some(out) = self.0.get_mut(i) {
+            *out = terms.output;
         }
     }
 }

@@ -45,21 +45,77 @@ pub struct Authority {
 /// Rows Fz, L, M, N of the effectiveness matrix.
 const CONTROL_ROWS: [usize; 4] = [2, 3, 4, 5];
 
-/// Authority about roll, pitch and yaw at speeds `trim_rpm`, with every motor
-/// limited to thrusts between 0 and its thrust at `max_rpm` (static CT).
-///
-/// For each axis the thrust change is the minimum-norm one (pseudo-inverse of
-/// the [Fz; L; M; N] block) that makes a unit moment about that axis and none
-/// about the others or in Fz; it is scaled up until a motor reaches a limit,
-/// in the positive and in the negative direction, and the smaller of the two
-/// is the authority. This is the allocation a pseudo-inverse controller uses.
-pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f64) -> Authority {
-    let a = matrix(vehicle, trim_rpm);
+/// The pseudo-inverse allocation at an operating point: thrust changes from
+/// a wanted change of [Fz; L; M; N] (see [`allocation`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Allocation {
+    /// The 4 x N block [Fz; L; M; N] of the effectiveness matrix.
+    pub control: DMatrix<f64>,
+    /// Its pseudo-inverse, N x 4: column 0 per N of Fz, columns 1..3 per N m of L, M, N.
+    pub pinv: DMatrix<f64>,
+    /// Rank of `control`.
+    pub rank: usize,
+    /// Axes whose unit moment the allocation cannot make on its own.
+    pub uncontrollable: Vec<Axis>,
+}
+
+impl Allocation {
+    /// The minimum-norm thrust change per motor that makes `moment_n_m` (L, M, N)
+    /// and no change of Fz (exactly so where the axes are controllable), N.
+    pub fn thrust_for_moment(&self, moment_n_m: [f64; 3]) -> Vec<f64> {
+        let n = self.pinv.nrows();
+        (0..n)
+            .map(|i| (0..3).map(|k| self.pinv[(i, k + 1)] * moment_n_m[k]).sum())
+            .collect()
+    }
+}
+
+/// The allocation a pseudo-inverse controller uses at speeds `rpm`: the
+/// pseudo-inverse of the [Fz; L; M; N] rows of [`matrix`] (singular values
+/// below 1e-9 of the largest dropped). An axis is uncontrollable when the
+/// allocated thrusts for its unit moment miss any of the four targets by more
+/// than 1e-6.
+pub fn allocation(vehicle: &Vehicle, rpm: &[f64]) -> Allocation {
+    let a = matrix(vehicle, rpm);
     let n = vehicle.motors.len();
     let c = DMatrix::from_fn(4, n, |r, k| a[(CONTROL_ROWS[r], k)]);
     let svd = c.clone().svd(true, true);
     let tol = 1e-9 * svd.singular_values.max().max(1e-300);
     let rank = svd.rank(tol);
+    let pinv = svd
+        .pseudo_inverse(tol)
+        .unwrap_or_else(|_| DMatrix::zeros(n, 4));
+    let achieved = &c * &pinv;
+    let uncontrollable = Axis::ALL
+        .into_iter()
+        .filter(|axis| {
+            let col = achieved.column(axis.index() + 1);
+            (0..4).any(|r| {
+                let want = if r == axis.index() + 1 { 1.0 } else { 0.0 };
+                (col[r] - want).abs() > 1e-6
+            })
+        })
+        .collect();
+    Allocation {
+        control: c,
+        pinv,
+        rank,
+        uncontrollable,
+    }
+}
+
+/// Authority about roll, pitch and yaw at speeds `trim_rpm`, with every motor
+/// limited to thrusts between 0 and its thrust at `max_rpm` (static CT).
+///
+/// For each axis the thrust change is the minimum-norm one (pseudo-inverse of
+/// the [Fz; L; M; N] block, [`allocation`]) that makes a unit moment about
+/// that axis and none about the others or in Fz; it is scaled up until a
+/// motor reaches a limit, in the positive and in the negative direction, and
+/// the smaller of the two is the authority. This is the allocation a
+/// pseudo-inverse controller uses.
+pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f64) -> Authority {
+    let alloc = allocation(vehicle, trim_rpm);
+    let n = vehicle.motors.len();
     let thrust =
         |m: &crate::physics::vehicle::Motor, rpm: f64| m.propeller.static_thrust_n(rho_kg_m3, rpm);
     let f_trim: Vec<f64> = vehicle
@@ -69,21 +125,14 @@ pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f
         .map(|(m, r)| thrust(m, *r))
         .collect();
     let f_max: Vec<f64> = vehicle.motors.iter().map(|m| thrust(m, max_rpm)).collect();
-    let pinv = svd
-        .pseudo_inverse(tol)
-        .unwrap_or_else(|_| DMatrix::zeros(n, 4));
     let mut moment_n_m = PerAxis::default();
-    let mut uncontrollable = Vec::new();
     for axis in Axis::ALL {
-        let mut e = nalgebra::DVector::zeros(4);
-        e[axis.index() + 1] = 1.0;
-        let df = &pinv * &e;
-        // Does the allocation really produce the unit moment (else the axis is not independent)?
-        let achieved = &c * &df;
-        if (achieved - &e).amax() > 1e-6 {
-            uncontrollable.push(axis);
+        if alloc.uncontrollable.contains(&axis) {
             continue;
         }
+        let mut unit = [0.0; 3];
+        unit[axis.index()] = 1.0;
+        let df = alloc.thrust_for_moment(unit);
         // Largest t >= 0 with 0 <= f_trim + t df <= f_max, and likewise for -df.
         let reach = |sign: f64| {
             (0..n).fold(f64::INFINITY, |t, i| {
@@ -101,8 +150,8 @@ pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f
     }
     Authority {
         moment_n_m,
-        rank,
-        uncontrollable,
+        rank: alloc.rank,
+        uncontrollable: alloc.uncontrollable,
     }
 }
 

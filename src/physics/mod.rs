@@ -14,6 +14,8 @@ pub mod control;
 pub mod dynamics;
 pub mod effectiveness;
 pub mod error;
+pub mod mixer;
+pub mod moments;
 pub mod names;
 pub mod presets;
 pub mod propeller;

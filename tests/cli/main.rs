@@ -5,6 +5,8 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+mod mix;
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_tiltlab"))
 }
