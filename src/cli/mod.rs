@@ -18,6 +18,7 @@ macro_rules! outln {
 mod analyse;
 mod bench;
 mod csv_out;
+mod mix;
 mod paper;
 mod replay;
 
@@ -103,6 +104,8 @@ enum Command {
     },
     /// Replay a flight log through a scenario's vehicle and compare the attitude (paper Section III).
     Replay(replay::Args),
+    /// Motor speeds that make a wanted body moment and thrust about trim (pseudo-inverse, as the controller).
+    Mix(mix::Args),
     /// Write the shipped validation example (scenario, bench table, two logs), generated from the model.
     ReplayExample {
         #[arg(long, default_value = "assets/validation")]
@@ -147,6 +150,7 @@ enum PropellerCommand {
 
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
+        Command::Mix(args) => mix::run(&args),
         Command::Replay(args) => {
             let json = args.json;
             let (s, _) = replay::run(args)?;

@@ -7,6 +7,8 @@ mod analyse;
 use std::path::PathBuf;
 use std::process::Command;
 
+mod mix;
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_tiltlab"))
 }
