@@ -92,6 +92,27 @@ test('getState reports time advancing and the documented fields', async () => {
   assert.equal(s1.backend, EXPECTED_BACKEND, `TILTLAB_BACKEND=${BACKEND}`);
 });
 
+test('getState takes the moment apart: per motor and mechanism, adding to the total', async () => {
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', trim: true, reset: true, paused: true }));
+  // A roll offset on one motor: the body turns, so every mechanism is at work.
+  await page.evaluate(() => window.tiltlab.setConfig({ rpm: [5400, 5694, 5192, 5694], paused: false }));
+  await page.waitForTimeout(400);
+  const s = await page.evaluate(() => window.tiltlab.getState());
+  const m = s.moment_parts;
+  assert.ok(m, 'moment_parts missing');
+  for (const axis of ['roll', 'pitch', 'yaw']) {
+    const a = m[axis];
+    assert.equal(a.per_motor.length, 4);
+    let sum = a.other;
+    for (const p of a.per_motor) sum += p.thrust_lever + p.drag_torque + p.gyroscopic;
+    const scale = Math.max(1e-9, Math.abs(a.total), ...a.per_motor.map((p) => Math.abs(p.thrust_lever) + Math.abs(p.drag_torque)));
+    assert.ok(Math.abs(sum - a.total) <= 1e-12 * scale, `${axis}: parts ${sum} vs total ${a.total}`);
+  }
+  // The V-tail's rear motors (M2, M4) yaw by their side force: a thrust-lever yaw the front ones have not.
+  assert.ok(Math.abs(m.yaw.per_motor[1].thrust_lever) > 1e-3, JSON.stringify(m.yaw.per_motor[1]));
+  assert.equal(m.yaw.per_motor[0].thrust_lever, 0);
+});
+
 test('setConfig with a new tilt changes the thrust direction reported', async () => {
   await page.evaluate(() => window.tiltlab.setConfig({ tilt_deg: [[0, 0], [25, 0], [0, 0], [-25, 0]] }));
   const s = await page.evaluate(() => window.tiltlab.getState());

@@ -101,6 +101,10 @@ pub struct LiveState {
     /// `[roll, pitch, yaw, throttle]`, each in -1..=1.
     pub sticks: [f64; 4],
     pub ghosts: Vec<GhostState>,
+    /// Where each body moment comes from now, N m: per axis (`roll`, `pitch`,
+    /// `yaw`), `per_motor` (`thrust_lever`, `drag_torque`, `gyroscopic`),
+    /// `other` (disturbance and rotor drag) and `total` (physics::moments).
+    pub moment_parts: Option<crate::physics::PerAxis<crate::physics::moments::AxisParts>>,
 }
 
 impl LiveSim {
@@ -156,6 +160,7 @@ impl LiveSim {
                 self.sticks.yaw,
                 self.sticks.throttle,
             ],
+            moment_parts: self.main.moment_parts().ok().map(|p| p.by_axis()),
             ghosts: self
                 .ghosts
                 .iter()

@@ -93,6 +93,19 @@ impl Flight {
         self.sim.motor_outputs()
     }
 
+    /// Where each body moment comes from now: per motor and mechanism, from
+    /// the integrator's own terms, at the current speeds and disturbance.
+    pub fn moment_parts(&self) -> Result<crate::physics::moments::MomentParts, ModelError> {
+        crate::physics::moments::moment_parts(
+            self.sim.vehicle(),
+            self.sim.environment(),
+            self.sim.state(),
+            self.sim.motor_rpm(),
+            self.inputs.force_dist_body_n,
+            self.inputs.torque_dist_body_n_m,
+        )
+    }
+
     /// The motor speeds, rpm (after the motor lag, where that option is on).
     pub fn motor_rpm(&self) -> &[f64] {
         self.sim.motor_rpm()
