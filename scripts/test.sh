@@ -33,9 +33,15 @@ cargo xtask web
 
 # The app and the control walker, once per wgpu backend: WebGL2 (Chromium's
 # default here) and WebGPU (SwiftShader Vulkan; flags in tests/browser/harness.mjs).
-for backend in webgl2 webgpu; do
-  stamp "browser tests (headless Chromium, $backend)"
-  TILTLAB_BACKEND=$backend node --test --test-concurrency=1 --test-reporter=spec tests/browser/
-done
+# Every browser test on WebGL2; on WebGPU the ones whose outcome depends on
+# the backend: the rendering and embedding API (app), every control pressed
+# (controls) and the moment bars drawn (teach). The first-use and layout
+# tests drive the same egui code on either backend and take most of the
+# time in software rendering, so they run once.
+stamp "browser tests (headless Chromium, webgl2: all)"
+TILTLAB_BACKEND=webgl2 node --test --test-concurrency=1 --test-reporter=spec tests/browser/
+stamp "browser tests (headless Chromium, webgpu: rendering, controls, teach)"
+TILTLAB_BACKEND=webgpu node --test --test-concurrency=1 --test-reporter=spec \
+  tests/browser/app.test.mjs tests/browser/controls.test.mjs tests/browser/teach.test.mjs
 
 stamp "all tests passed"

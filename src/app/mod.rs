@@ -318,6 +318,12 @@ impl TiltlabApp {
             ui.separator();
             effectiveness::acai_ui(ui, &self.live);
         });
+        s.show(ui, "Why it turns (moment parts)", false, |ui| {
+            panels::moments::moments_ui(ui, &self.live)
+        });
+        s.show(ui, "Mixer (moment to motor speeds)", false, |ui| {
+            panels::mixer::mixer_ui(ui, &mut self.live)
+        });
         s.show(ui, "Compare configurations", false, |ui| {
             compare::compare_ui(ui, &mut self.live, &mut self.scene)
         });

@@ -4,13 +4,15 @@
 use std::collections::BTreeSet;
 
 /// Every section a share link may name, as its header reads.
-pub const SECTIONS: [&str; 11] = [
+pub const SECTIONS: [&str; 13] = [
     "Flight mode",
     "Manoeuvres (paper, from trim)",
     "Motor speeds",
     "Tilts and spins",
     "Vehicle",
     "Control effectiveness",
+    "Why it turns (moment parts)",
+    "Mixer (moment to motor speeds)",
     "Compare configurations",
     "Tilt sweep",
     "Validation replay (flight log)",

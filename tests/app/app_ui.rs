@@ -9,7 +9,7 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use tiltlab::app::{AppOptions, TiltlabApp};
 
-fn harness() -> Harness<'static, TiltlabApp> {
+pub(crate) fn harness() -> Harness<'static, TiltlabApp> {
     Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .with_max_steps(8)
@@ -153,6 +153,9 @@ fn stabilised_mode_flies_from_the_keyboard() {
 fn compare_and_sweep_panels_work_from_their_buttons() {
     let mut h = harness();
     h.step();
+    // Room in the panel: close the open section above.
+    h.get_by_label("Tilts and spins").click();
+    h.step();
     h.get_by_label("Compare configurations").click();
     h.step();
     h.get_by_role_and_label(egui::accesskit::Role::CheckBox, "Normal")
@@ -186,6 +189,9 @@ fn compare_and_sweep_panels_work_from_their_buttons() {
 #[test]
 fn pasted_px4_parameters_replace_the_configuration_or_are_refused() {
     let mut h = harness();
+    h.step();
+    // Room in the panel: close the open section above.
+    h.get_by_label("Tilts and spins").click();
     h.step();
     h.get_by_label("Share and keep").click();
     h.step();

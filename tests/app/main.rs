@@ -14,6 +14,7 @@ mod live_sim;
 mod render_scene;
 #[cfg(not(target_arch = "wasm32"))]
 mod shaders;
+mod teach;
 // Also runs the `tiltlab` binary.
 #[cfg(feature = "cli")]
 mod share;

@@ -105,6 +105,8 @@ pub struct LiveState {
     /// `yaw`), `per_motor` (`thrust_lever`, `drag_torque`, `gyroscopic`),
     /// `other` (disturbance and rotor drag) and `total` (physics::moments).
     pub moment_parts: Option<crate::physics::PerAxis<crate::physics::moments::AxisParts>>,
+    /// The mixer's request and the speeds that make it at trim (None without a trim).
+    pub mixer: Option<crate::app::live::MixerState>,
 }
 
 impl LiveSim {
@@ -161,6 +163,7 @@ impl LiveSim {
                 self.sticks.throttle,
             ],
             moment_parts: self.main.moment_parts().ok().map(|p| p.by_axis()),
+            mixer: self.mixer_state(),
             ghosts: self
                 .ghosts
                 .iter()

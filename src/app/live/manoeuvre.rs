@@ -214,6 +214,7 @@ impl LiveSim {
     pub(super) fn after_step(&mut self) {
         let t = self.main.t_s();
         let Some(m) = &mut self.manoeuvre else {
+            self.mixer_after_step();
             if !self.stabilised {
                 self.guard_free_flight();
             }

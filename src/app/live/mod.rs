@@ -6,6 +6,7 @@
 pub mod api;
 pub mod flight;
 mod manoeuvre;
+mod mixer;
 
 use crate::app::config::LiveConfig;
 use crate::app::error::AppError;
@@ -16,6 +17,7 @@ use crate::physics::{Environment, MotorOutput, State, Vehicle};
 pub use api::PeakReport;
 pub use flight::{Flight, Sample, DT_S, HISTORY_S, SAMPLE_EVERY_STEPS};
 pub use manoeuvre::{Manoeuvre, ManoeuvreResult, PresetPeak, MAX_DISTANCE_M, WATCH_AFTER_INPUT_S};
+pub use mixer::{MixerInput, MixerState, MAX_MIX_DURATION_S};
 
 /// Most simulated time one frame may catch up on; beyond it the lag is
 /// dropped and counted in [`LiveSim::behind_s`] (shown in the app).
@@ -82,6 +84,8 @@ pub struct LiveSim {
     behind_last_s: f64,
     /// Configurations flown beside this one (compare mode).
     pub ghosts: Vec<Ghost>,
+    /// The mixer's request (a body moment and thrust) and its flight.
+    pub mixer: MixerInput,
 }
 
 impl LiveSim {
@@ -120,6 +124,7 @@ impl LiveSim {
             behind_at_s: None,
             behind_last_s: 0.0,
             ghosts: Vec::new(),
+            mixer: MixerInput::default(),
         };
         s.reset();
         Ok(s)
@@ -163,6 +168,7 @@ impl LiveSim {
     /// Back to rest at the origin; history and trail cleared (ghosts too).
     /// A manoeuvre in progress ends and gives back the configuration it changed.
     pub fn reset(&mut self) {
+        self.cancel_mix();
         if let Some(m) = self.manoeuvre.take() {
             self.restore_after(m);
         }
@@ -248,6 +254,7 @@ impl LiveSim {
     /// controller cannot fly keeps its trim commands and says so.
     pub fn set_stabilised(&mut self, on: bool) -> Result<(), AppError> {
         if on {
+            self.cancel_mix();
             if let Some(m) = self.manoeuvre.take() {
                 self.restore_after(m);
             }

@@ -5,6 +5,8 @@
 pub mod compare;
 pub mod effectiveness;
 pub mod flight;
+pub mod mixer;
+pub mod moments;
 pub mod motors;
 pub mod plots;
 pub mod px4;

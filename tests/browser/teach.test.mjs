@@ -1,0 +1,116 @@
+// Teaching why it turns, in the browser, on the backend TILTLAB_BACKEND
+// names: the moment-parts section draws its bars and its parts add to the
+// total; the mixer takes a yaw moment typed into its field, gives the motor
+// speeds that make it, flies them from trim when "Fly it from trim" is
+// pressed (the body turns the way the moment says) and gives the trim back.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { serveDist, launch, openApp, closeAll, sleep, findControl, clickControl } from './harness.mjs';
+
+let server, browser, page;
+const pageErrors = [];
+
+before(async () => {
+  let url;
+  ({ server, url } = await serveDist());
+  browser = await launch();
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  page = await context.newPage();
+  await openApp(page, url, pageErrors);
+});
+
+after(() => closeAll(browser, server));
+const state = () => page.evaluate(() => window.tiltlab.getState());
+
+async function waitFor(what, check, ms = 60000) {
+  const t0 = Date.now();
+  for (;;) {
+    const s = await state();
+    if (check(s)) return s;
+    if (Date.now() - t0 > ms) throw new Error(`timed out waiting for ${what}: t = ${s.t}`);
+    await sleep(100);
+  }
+}
+
+// Pixels of the side panel within `tol` of the colour `rgb` (the PNG decoded in the page).
+async function sidePanelPixels(rgb, tol = 6) {
+  const side = (await page.evaluate(() => window.tiltlab.layout())).side_panel;
+  const png = await page.screenshot();
+  return page.evaluate(async ({ b64, side, rgb, tol }) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const [x0, y0] = [Math.ceil(side[0]), Math.ceil(side[1])];
+    const [x1, y1] = [Math.min(img.width, Math.floor(side[2])), Math.min(img.height, Math.floor(side[3]))];
+    const d = ctx.getImageData(x0, y0, x1 - x0, y1 - y0).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (Math.abs(d[i] - rgb[0]) <= tol && Math.abs(d[i + 1] - rgb[1]) <= tol && Math.abs(d[i + 2] - rgb[2]) <= tol) n++;
+    }
+    return n;
+  }, { b64: png.toString('base64'), side, rgb, tol });
+}
+
+test('the moment-parts section draws its bars, and the parts add to the total', async () => {
+  await clickControl(page, 'Tilts and spins');
+  await clickControl(page, 'Flight mode');
+  // The thrust lever's colour (moments.rs MECHANISM_COLOURS[0]): only text before the bars.
+  const before = await sidePanelPixels([240, 170, 60]);
+  await clickControl(page, 'Why it turns (moment parts)');
+  await findControl(page, 'by motor');
+  await sleep(300);
+  const bars = await sidePanelPixels([240, 170, 60]);
+  console.log('lever-coloured pixels in the side panel', { before, bars });
+  assert.ok(bars > before + 150, `lever bars: ${bars} pixels of its colour, ${before} before`);
+  // Per motor.
+  await clickControl(page, 'by motor');
+  await sleep(300);
+  assert.ok(await sidePanelPixels([240, 170, 60]) > before + 150);
+  const s = await state();
+  for (const axis of ['roll', 'pitch', 'yaw']) {
+    const a = s.moment_parts[axis];
+    const sum = a.per_motor.reduce((t, m) => t + m.thrust_lever + m.drag_torque + m.gyroscopic, a.other);
+    assert.ok(Math.abs(sum - a.total) <= 1e-12 * Math.max(1, Math.abs(a.total)), `${axis}: ${sum} vs ${a.total}`);
+  }
+  await clickControl(page, 'Why it turns (moment parts)');
+  assert.deepEqual(pageErrors, []);
+});
+
+test('the mixer takes a typed yaw moment, flies it from trim and gives the trim back', async () => {
+  await clickControl(page, 'Mixer (moment to motor speeds)');
+  const trimmed = (await state()).rpm_command;
+  // The yaw field: the slider's number, typed into as a user does.
+  const field = async () => {
+    const r = await page.evaluate(() => window.tiltlab.controls());
+    const c = r.controls.find((c) => c.role === 'drag_value' && c.label.includes('yaw N') && c.rect);
+    assert.ok(c, `no yaw field: ${JSON.stringify(r.controls.filter((c) => c.label.includes('yaw')).map((c) => [c.role, c.label]))}`);
+    return c;
+  };
+  const c = await field();
+  await page.mouse.click((c.rect[0] + c.rect[2]) / 2, (c.rect[1] + c.rect[3]) / 2);
+  await sleep(200);
+  await page.keyboard.press('Control+A');
+  await page.keyboard.type('0.02');
+  await page.keyboard.press('Enter');
+  const asked = await waitFor('the typed request', (s) => s.mixer && s.mixer.request_moment_n_m[2] === 0.02, 20000);
+  const m = asked.mixer;
+  assert.equal(m.fraction, 1);
+  assert.ok(Math.abs(m.moment_n_m[2] - 0.02) < 1e-3, `the speeds make N = ${m.moment_n_m[2]}`);
+  assert.ok(m.rpm.some((r, i) => Math.abs(r - trimmed[i]) > 10), `${m.rpm} vs trim ${trimmed}`);
+  await clickControl(page, 'Fly it from trim');
+  const flying = await waitFor('the mixed input', (s) => s.mixer.flying_until_s !== null, 20000);
+  assert.match(flying.info, /mixer/);
+  // While it flies: the commands are the mixed speeds, and the body yaws positive.
+  const during = await waitFor('a yaw rate', (s) => s.r > 0.05 || s.mixer.flying_until_s === null);
+  assert.ok(during.r > 0.05, `r = ${during.r} at t = ${during.t}`);
+  const after = await waitFor('the input to end', (s) => s.mixer.flying_until_s === null);
+  assert.match(after.info, /back at the trim speeds/);
+  after.rpm_command.forEach((r, i) => assert.ok(Math.abs(r - trimmed[i]) < 1e-6, `M${i + 1}: ${r} vs ${trimmed[i]}`));
+  await clickControl(page, 'Zero the request');
+  await waitFor('the zeroed request', (s) => s.mixer.request_moment_n_m.every((v) => v === 0), 20000);
+  assert.deepEqual(pageErrors, []);
+});
