@@ -126,7 +126,7 @@ mod panels {
         h.step();
         // The V-tail at trim: each axis's total shown, with what makes it.
         for axis in ["roll", "pitch", "yaw"] {
-            h.get_by_label_contains(&format!("{axis}: total"));
+            h.get_by_label_contains(&format!("{axis} total"));
         }
         assert!(h.query_all_by_label_contains("from:").count() == 3);
         // The tilt costs lift and power: the V-tail's rear motors are tilted.
@@ -136,7 +136,7 @@ mod panels {
         assert!(text.contains("untilted") && text.contains("W (+"), "{text}");
         // The numbers are the live ones: the totals equal the core's breakdown.
         let parts = h.state().live.main.moment_parts().unwrap().by_axis();
-        h.get_by_label(&format!("yaw: total {:+.4} N m", parts.yaw.total));
+        h.get_by_label(&format!("yaw total {:+.4} N m", parts.yaw.total));
     }
 
     #[test]

@@ -113,7 +113,9 @@ async function controls(what = 'reading the controls') {
 const visible = (c) => {
   if (!c.rect) return false;
   const [x, y] = centre(c);
-  return x > 2 && x < viewport.w - 2 && y > 6 && y < viewport.h - 6;
+  // Clear of the bottom edge, where the side panel's sideways scroll bar lies
+  // over the last row (a press there would drag the bar, not the control).
+  return x > 2 && x < viewport.w - 2 && y > 6 && y < viewport.h - 18;
 };
 
 // Scrolls (mouse wheel over the control's column) until the control's centre
@@ -392,7 +394,8 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   }
   // Real input reached the widgets: checkboxes toggled, sections opened and closed, values moved.
   assert.deepEqual(noEffect, [], 'pressed without the effect the input should have');
-  assert.ok(downloads.length >= 2, `downloads: ${JSON.stringify(downloads)}`);
+  const said = await page.evaluate(() => { const s = window.tiltlab.getState(); return { notice: s.notice, info: s.info }; });
+  assert.ok(downloads.length >= 2, `downloads: ${JSON.stringify(downloads)}; the app said ${JSON.stringify(said)}`);
   // Both "Open a file…" buttons opened the browser's chooser.
   assert.ok(choosers.length >= 2, `file choosers: ${JSON.stringify(choosers)}`);
 });

@@ -47,7 +47,8 @@ pub fn mixer_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             authority[axis]
         ));
     }
-    ui.horizontal(|ui| {
+    // The checkbox and the slider on rows of their own: the panel stays narrow.
+    {
         let mut hover = live.mixer.thrust_n.is_none();
         if ui
             .checkbox(&mut hover, "hover thrust")
@@ -65,7 +66,7 @@ pub fn mixer_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
         } else {
             ui.label(RichText::new(format!("{weight_n:.3} N")).weak());
         }
-    });
+    }
     let mixed = match live.mix() {
         Ok(m) => m,
         Err(e) => {

@@ -126,12 +126,15 @@ pub fn moments_ui(ui: &mut egui::Ui, live: &LiveSim) {
     let by_axis = parts.by_axis();
     for axis in Axis::ALL {
         let a = &by_axis[axis];
-        ui.label(RichText::new(format!("{axis}: total {:+.4} N m", a.total)).strong())
+        // A fixed name above the plot (it names the plot for screen readers);
+        // the live figures below it.
+        ui.label(RichText::new(axis.to_string()).strong());
+        axis_plot(ui, axis, a, view);
+        ui.label(format!("{axis} total {:+.4} N m", a.total))
             .on_hover_text(format!(
                 "the moment about body {} the rigid body receives, N m",
                 ["x", "y", "z"][axis.index()]
             ));
-        axis_plot(ui, axis, a, view);
         ui.label(RichText::new(format!("from: {}", largest_parts(a, view, 3))).small());
     }
     ui.separator();

@@ -202,13 +202,14 @@ impl ValidationPanel {
             }
         }
         ui.add(egui::Slider::new(&mut v.rpm_scale, 0.5..=1.5).text("rpm scale (all)"));
-        ui.horizontal(|ui| {
+        // Wrapped: four fields and the label are wider than a narrow panel.
+        ui.horizontal_wrapped(|ui| {
             ui.label("rpm scale per motor");
             for x in &mut v.motor_rpm_scale {
                 ui.add(egui::DragValue::new(x).speed(0.001).range(0.5..=1.5));
             }
         });
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label("arm change mm");
             for x in &mut v.arm_delta_mm {
                 ui.add(egui::DragValue::new(x).speed(0.1).range(-50.0..=50.0));
@@ -238,9 +239,13 @@ impl ValidationPanel {
             return;
         }
         let mut open = true;
+        // Over the 3D view at the right, clear of the side panel's controls.
+        let corner = ctx.content_rect().right_top() + egui::vec2(-12.0, 40.0);
         egui::Window::new("Validation replay")
             .open(&mut open)
-            .default_size([560.0, 420.0])
+            .pivot(egui::Align2::RIGHT_TOP)
+            .default_pos(corner)
+            .default_size([520.0, 400.0])
             .resizable(true)
             .show(ctx, |ui| {
                 let s = &r.summary;
