@@ -345,7 +345,14 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
     // not reach the widget. (A checkbox may be refused by the app, e.g. a
     // third compared configuration: reported, not asserted.)
     if (result.effect === false && next.enabled) {
-      (['collapsing_header', 'slider', 'drag_value', 'text_field'].includes(next.role) ? noEffect : refused).push(describe(next));
+      const inert = ['collapsing_header', 'slider', 'drag_value', 'text_field'].includes(next.role);
+      (inert ? noEffect : refused).push(describe(next));
+      // What the page looked like then, for whoever reads the failure.
+      if (inert) {
+        fs.mkdirSync(out, { recursive: true });
+        await page.screenshot({ path: path.join(out, `walk-no-effect-${BACKEND}-${noEffect.length}.png`) });
+        console.log(`  no effect: ${describe(next)} at ${JSON.stringify(next.rect)}; screenshot walk-no-effect-${BACKEND}-${noEffect.length}.png`);
+      }
     }
     assert.deepEqual(pageErrors.slice(errorsBefore), [], `pressing ${describe(next)}: the page threw`);
     // press() read the controls of a frame after the input: frames keep coming.
