@@ -9,7 +9,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { root, serveDist, launch, openApp, closeAll, sleep } from './harness.mjs';
+import { root, serveDist, launch, openApp, closeAll, sleep, findControl, clickControl } from './harness.mjs';
 
 const cargoTarget = process.env.CARGO_TARGET_DIR ? path.resolve(root, process.env.CARGO_TARGET_DIR) : path.join(root, 'target');
 
@@ -29,47 +29,9 @@ before(async () => {
 after(() => closeAll(browser, server));
 const state = () => page.evaluate(() => window.tiltlab.getState());
 
-// The control labelled `label` (exactly), as the app drew it in a frame after this call.
-async function find(label, p = page) {
-  for (let i = 0; i < 100; i++) {
-    // The controls of a frame drawn after this call (frames can be slow in software rendering).
-    const f0 = await p.evaluate(() => { window.tiltlab.requestRepaint(); return window.tiltlab.frameStats().frames_drawn; });
-    for (let k = 0; k < 200; k++) {
-      if (await p.evaluate((f) => { window.tiltlab.requestRepaint(); return window.tiltlab.frameStats().frames_drawn > f; }, f0)) break;
-      await sleep(20);
-    }
-    const r = await p.evaluate(() => window.tiltlab.controls());
-    const c = (r.controls || []).find((c) => c.label === label && c.rect);
-    if (c) return c;
-    await sleep(50);
-  }
-  throw new Error(`no control "${label}" on the page`);
-}
-
-// Clicks the control labelled `label` with the mouse, first scrolling it
-// into view with the wheel (the side panel scrolls).
-async function click(label, p = page) {
-  const vp = p.viewportSize();
-  for (let i = 0; i < 60; i++) {
-    const c = await find(label, p);
-    const [x, y] = [(c.rect[0] + c.rect[2]) / 2, (c.rect[1] + c.rect[3]) / 2];
-    // Still moving (a smooth scroll): look again.
-    const again = await find(label, p);
-    if (Math.abs(again.rect[1] - c.rect[1]) > 0.5) continue;
-    if (y > 6 && y < vp.height - 6) {
-      // Hover first, for a frame, as a hand does; then press and release.
-      await p.mouse.move(x, y);
-      await sleep(100);
-      await p.mouse.down();
-      await p.mouse.up();
-      return;
-    }
-    await p.mouse.move(Math.max(5, x), vp.height / 2);
-    await p.mouse.wheel(0, Math.max(-500, Math.min(500, y - vp.height / 2)));
-    await sleep(150);
-  }
-  throw new Error(`"${label}" did not scroll into view`);
-}
+// The harness's findControl and clickControl, with this test's page by default.
+const find = (label, p = page) => findControl(p, label);
+const click = (label, p = page) => clickControl(p, label);
 
 // Opens a side-panel section (a click only when it is closed).
 // A click that lands as the layout moves (a notice, a smooth scroll) is tried again, as a person would.
