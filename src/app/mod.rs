@@ -10,6 +10,7 @@ pub mod frame_history;
 pub mod help;
 pub mod live;
 mod open;
+mod panel_width;
 pub mod panels;
 pub mod platform;
 pub mod sections;
@@ -147,6 +148,8 @@ pub struct TiltlabApp {
     pub layout: Layout,
     /// What the panels asked for this frame.
     actions: Vec<Action>,
+    /// The side panel's width the user chose, given back after a clamp.
+    side_width: panel_width::PanelWidth,
     /// To wake the app up after a change from outside (the embedding API).
     ctx: egui::Context,
 }
@@ -184,6 +187,7 @@ impl TiltlabApp {
             sections: sections::Sections::default(),
             welcome_seen: false,
             actions: Vec::new(),
+            side_width: Default::default(),
             ctx: cc.egui_ctx.clone(),
         };
         if options.restore {
@@ -304,6 +308,9 @@ impl TiltlabApp {
     /// The side panel: every section in order.
     fn side_panel_ui(&mut self, ui: &mut egui::Ui) {
         use panels::{compare, effectiveness, vehicle};
+        // Sliders narrow with the panel (egui's are 100 points), so that a
+        // slider, its value and its label fit a narrow panel's row.
+        ui.spacing_mut().slider_width = (ui.available_width() - 175.0).clamp(40.0, 100.0);
         let s = &mut self.sections;
         vehicle::run_ui(ui, &mut self.live);
         ui.separator();
@@ -367,11 +374,18 @@ impl eframe::App for TiltlabApp {
         // Resizable by its edge, never wider than 45 % of the window (the 3D
         // view keeps the rest), and not growing as sections open: the scroll
         // area takes the panel's width and wraps or clips what is wider.
+        // A width clamped by a narrow window or a large UI scale comes back
+        // to the user's own when the window allows it again.
         let width = ui.available_width();
-        let side = egui::Panel::left("controls")
+        let (min, max) = (200.0_f32.min(0.45 * width), 0.45 * width);
+        let mut side = egui::Panel::left("controls")
             .resizable(true)
-            .default_size(310.0_f32.min(0.45 * width))
-            .size_range(200.0_f32.min(0.45 * width)..=0.45 * width)
+            .default_size(310.0_f32.min(max))
+            .size_range(min..=max);
+        if let Some(w) = self.side_width.restore(max, min) {
+            side = side.exact_size(w);
+        }
+        let side = side
             .show(ui, |ui| {
                 // Both ways: what is wider than the panel scrolls sideways
                 // instead of widening it (drag the edge to widen it).
@@ -381,6 +395,7 @@ impl eframe::App for TiltlabApp {
             })
             .response
             .rect;
+        self.side_width.shown(max, side.width());
         let height = ui.available_height();
         let plots = egui::Panel::bottom("plots")
             .resizable(true)

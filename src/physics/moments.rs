@@ -299,3 +299,92 @@ pub fn tilt_cost(vehicle: &Vehicle, env: &Environment) -> Result<TiltCost, Model
         extra_power_w: hover_power_w - untilted_hover_power_w,
     })
 }
+
+/// One motor's (or a group's) yaw moment by mechanism, about body z, N m.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct YawEntry {
+    /// The drag-torque reaction's yaw part (`-s Q d_z`): every motor has it.
+    pub drag_torque_n_m: f64,
+    /// The thrust lever's yaw part (`F (r_x d_y - r_y d_x)`): only a motor
+    /// whose axis leans sideways has it (its side force on its lever arm).
+    pub side_force_n_m: f64,
+    /// The gyroscopic yaw part.
+    pub gyroscopic_n_m: f64,
+    /// The three together.
+    pub sum_n_m: f64,
+}
+
+impl YawEntry {
+    fn of(p: &MotorMomentParts) -> Self {
+        let (drag, side, gyro) = (
+            p.drag_torque_n_m.z,
+            p.thrust_lever_n_m.z,
+            p.gyroscopic_n_m.z,
+        );
+        Self {
+            drag_torque_n_m: drag,
+            side_force_n_m: side,
+            gyroscopic_n_m: gyro,
+            sum_n_m: drag + side + gyro,
+        }
+    }
+
+    fn add(self, o: Self) -> Self {
+        Self {
+            drag_torque_n_m: self.drag_torque_n_m + o.drag_torque_n_m,
+            side_force_n_m: self.side_force_n_m + o.side_force_n_m,
+            gyroscopic_n_m: self.gyroscopic_n_m + o.gyroscopic_n_m,
+            sum_n_m: self.sum_n_m + o.sum_n_m,
+        }
+    }
+}
+
+/// The yaw "ledger": where the yaw moment comes from, motor by motor, with
+/// the tilted motors (a V-tail's rear pair) and the upright ones summed
+/// apart. On the V-tail the rear motors' side-force yaw adds to their
+/// drag-torque yaw: that is why it turns faster than a flat quad.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct YawLedger {
+    /// Per motor, in the vehicle's motor order.
+    pub motors: Vec<YawEntry>,
+    /// Whether each motor's axis leans off the body's z axis.
+    pub tilted: Vec<bool>,
+    /// The tilted motors together.
+    pub tilted_sum: YawEntry,
+    /// The upright motors together.
+    pub upright_sum: YawEntry,
+    /// Disturbance and rotor drag, about z, N m.
+    pub other_n_m: f64,
+    /// The yaw moment the body receives, N m.
+    pub total_n_m: f64,
+}
+
+impl YawLedger {
+    /// The ledger of `parts`, for `vehicle` (which motors lean).
+    pub fn new(vehicle: &Vehicle, parts: &MomentParts) -> Self {
+        let motors: Vec<YawEntry> = parts.per_motor.iter().map(YawEntry::of).collect();
+        let tilted: Vec<bool> = vehicle
+            .motors
+            .iter()
+            .map(|m| {
+                let d = m.thrust_dir_body();
+                d.x.hypot(d.y) > 1e-9
+            })
+            .collect();
+        let sum = |lean: bool| {
+            motors
+                .iter()
+                .zip(&tilted)
+                .filter(|(_, &t)| t == lean)
+                .fold(YawEntry::default(), |acc, (e, _)| acc.add(*e))
+        };
+        Self {
+            tilted_sum: sum(true),
+            upright_sum: sum(false),
+            motors,
+            tilted,
+            other_n_m: parts.other_n_m.z,
+            total_n_m: parts.total_n_m.z,
+        }
+    }
+}

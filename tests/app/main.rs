@@ -11,6 +11,8 @@ mod app_ui;
 mod first_use;
 mod live_sim;
 #[cfg(not(target_arch = "wasm32"))]
+mod panel_fit;
+#[cfg(not(target_arch = "wasm32"))]
 mod render_scene;
 #[cfg(not(target_arch = "wasm32"))]
 mod shaders;

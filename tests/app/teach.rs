@@ -109,6 +109,102 @@ fn a_bad_mixer_duration_is_refused_by_name_and_nothing_flies() {
     assert!(live.mixer_state().is_none());
 }
 
+/// The 3D view's teaching layers: each motor's lift and sideways arrows add
+/// up to its thrust arrow; the moment-part arrows along each body axis are
+/// the parts scaled and add up to the total's arrow.
+#[test]
+fn the_3d_lift_split_and_moment_arrows_are_the_cores_parts() {
+    use tiltlab::app::view::scene::SceneOptions;
+    let mut live = LiveSim::new(Preset::VTail);
+    live.trim();
+    // A yaw pulse on the rear pair, one step in: the body moment is not zero.
+    let trim = live.main.trim().unwrap().to_vec();
+    let rpm: Vec<f64> = trim
+        .iter()
+        .zip([0.0, 300.0, 0.0, 0.0])
+        .map(|(t, d)| t + d)
+        .collect();
+    live.config.set_rpm_commands(&rpm);
+    live.set_config(live.config.clone()).unwrap();
+    live.advance(0.0);
+    live.step_once();
+    let opts = SceneOptions {
+        show_lift_split: true,
+        show_moment_parts: true,
+        ..SceneOptions::default()
+    };
+    let mesh = tiltlab::app::build_mesh(&live, &opts);
+    let parts = live.main.moment_parts().unwrap();
+    assert_eq!(mesh.lift_arrows.len(), 4);
+    for (i, ((from, lift, tip), (t_from, t_to))) in
+        mesh.lift_arrows.iter().zip(&mesh.thrust_arrows).enumerate()
+    {
+        assert!((*from - *t_from).length() < 1e-5, "motor {i}: start");
+        assert!((*tip - *t_to).length() < 1e-4, "motor {i}: {tip} vs {t_to}");
+        // The lift arrow points up (render +y) with the lift's length.
+        let l = *lift - *from;
+        let want = parts.thrust[i].lift_n as f32 * opts.thrust_scale_m_per_n;
+        assert!(
+            (l.y - want).abs() < 1e-5 && l.x.abs() < 1e-6 && l.z.abs() < 1e-6,
+            "{l}"
+        );
+    }
+    // The V-tail's rear motors lean: their sideways arrows are F sin(30 deg) long.
+    let side = |i: usize| (mesh.lift_arrows[i].2 - mesh.lift_arrows[i].1).length();
+    assert!(side(0) < 1e-5 && side(2) < 1e-5);
+    let rear = parts.thrust[1].thrust_n as f32 * 0.5 * opts.thrust_scale_m_per_n;
+    assert!((side(1) - rear).abs() < 1e-4, "{} vs {rear}", side(1));
+
+    // Moment arrows: along yaw, the mechanisms' arrows add up to the total's.
+    let len = |name: &str| {
+        mesh.moment_arrows
+            .iter()
+            .find(|(n, _, _)| n == name)
+            .map_or(0.0, |(_, a, b)| (*b - *a).length())
+    };
+    let total = len("yaw total");
+    let scale = opts.moment_scale_m_per_n_m;
+    assert!(
+        (total - parts.total_n_m.z.abs() as f32 * scale).abs() < 1e-4,
+        "{total}"
+    );
+    assert!(total > 0.01, "the pulse yaws: {total}");
+    let lever: f64 = parts.per_motor.iter().map(|p| p.thrust_lever_n_m.z).sum();
+    assert!((len("yaw thrust lever") - lever.abs() as f32 * scale).abs() < 1e-4);
+    let labelled = mesh
+        .labels
+        .iter()
+        .filter(|(_, t)| t.starts_with("yaw "))
+        .count();
+    assert!(labelled >= 2, "{:?}", mesh.labels);
+}
+
+/// The yaw ledger's text holds the core's numbers: each motor, the tilted
+/// pair summed apart, and the total.
+#[test]
+fn the_yaw_ledger_text_lists_each_motor_and_the_tilted_pair() {
+    use tiltlab::physics::moments::YawLedger;
+    let live = LiveSim::new(Preset::VTail);
+    let parts = live.main.moment_parts().unwrap();
+    let ledger = YawLedger::new(live.vehicle(), &parts);
+    let text = tiltlab::app::view::teach::yaw_ledger_text(&ledger);
+    for row in [
+        "M1 ",
+        "M2 tilted",
+        "M4 tilted",
+        "tilted ",
+        "upright",
+        "total",
+    ] {
+        assert!(text.contains(row), "{row} in\n{text}");
+    }
+    let total_row = text.lines().last().unwrap();
+    assert!(
+        total_row.contains(&format!("{:+.4}", ledger.total_n_m)),
+        "{total_row}"
+    );
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 mod panels {
     use egui_kittest::kittest::Queryable;

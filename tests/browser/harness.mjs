@@ -86,7 +86,8 @@ export async function closeAll(browser, server) {
 }
 
 /// The control labelled `label` (exactly) in a frame drawn after this call.
-export async function findControl(page, label) {
+// `role` picks one of several controls of one label (the View menu and the View section).
+export async function findControl(page, label, { role } = {}) {
   for (let i = 0; i < 100; i++) {
     // The controls of a frame drawn after this call (frames can be slow in software rendering).
     const f0 = await page.evaluate(() => { window.tiltlab.requestRepaint(); return window.tiltlab.frameStats().frames_drawn; });
@@ -95,7 +96,7 @@ export async function findControl(page, label) {
       await sleep(20);
     }
     const r = await page.evaluate(() => window.tiltlab.controls());
-    const c = (r.controls || []).find((c) => c.label === label && c.rect);
+    const c = (r.controls || []).find((c) => c.label === label && c.rect && (!role || c.role === role));
     if (c) return c;
     await sleep(50);
   }
@@ -103,13 +104,13 @@ export async function findControl(page, label) {
 }
 
 /// Clicks the control labelled `label` with the mouse, scrolling it into view with the wheel.
-export async function clickControl(page, label) {
+export async function clickControl(page, label, opts = {}) {
   const vp = page.viewportSize() || await page.evaluate(() => ({ width: innerWidth, height: innerHeight }));
   for (let i = 0; i < 60; i++) {
-    const c = await findControl(page, label);
+    const c = await findControl(page, label, opts);
     const [x, y] = [(c.rect[0] + c.rect[2]) / 2, (c.rect[1] + c.rect[3]) / 2];
     // Still moving (a smooth scroll): look again.
-    const again = await findControl(page, label);
+    const again = await findControl(page, label, opts);
     if (Math.abs(again.rect[1] - c.rect[1]) > 0.5) continue;
     if (y > 6 && y < vp.height - 6) {
       // Hover first, for a frame, as a hand does; then press and release.

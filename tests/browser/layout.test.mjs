@@ -109,3 +109,29 @@ test(`the View menu's UI scale at 150 % keeps the layout (${BACKEND})`, async ()
   assert.deepEqual(errors, []);
   await context.close();
 });
+
+// A UI scale of 200 % halves the window in points, which clamps the side
+// panel; back at 100 % the panel is as wide as the user had it, not as
+// narrow as the clamp left it (which would clip its rows).
+test(`the side panel's width comes back after a large UI scale (${BACKEND})`, async () => {
+  const context = await browser.newContext({ viewport: { width: 960, height: 640 } });
+  const page = await context.newPage();
+  const errors = [];
+  await openApp(page, url, errors);
+  const before = width((await page.evaluate(() => window.tiltlab.layout())).side_panel);
+  assert.ok(before > 280, `the side panel starts ${before} CSS px wide`);
+  await clickControl(page, 'View');
+  await clickControl(page, '200 %');
+  await sleep(300);
+  const big = await page.evaluate(() => window.tiltlab.layout());
+  assert.ok(Math.abs(big.ui_scale - 2) < 1e-6, `ui scale ${big.ui_scale}`);
+  check(big, 'UI scale 200 %');
+  await clickControl(page, 'Reset to 100 %');
+  await page.keyboard.press('Escape');
+  await sleep(300);
+  const l = await page.evaluate(() => window.tiltlab.layout());
+  assert.ok(Math.abs(l.ui_scale - 1) < 1e-6, `ui scale ${l.ui_scale}`);
+  assert.ok(Math.abs(width(l.side_panel) - before) <= 1, `the side panel is ${width(l.side_panel)} CSS px wide after 200 % and back, was ${before}`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});

@@ -2,10 +2,13 @@
 // names: the moment-parts section draws its bars and its parts add to the
 // total; the mixer takes a yaw moment typed into its field, gives the motor
 // speeds that make it, flies them from trim when "Fly it from trim" is
-// pressed (the body turns the way the moment says) and gives the trim back.
+// pressed (the body turns the way the moment says) and gives the trim back;
+// the 3D view draws the lift split and moment arrows and gives the yaw ledger.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { serveDist, launch, openApp, closeAll, sleep, findControl, clickControl } from './harness.mjs';
+import fs from 'node:fs';
+import path from 'node:path';
+import { out, BACKEND, serveDist, launch, openApp, closeAll, sleep, findControl, clickControl } from './harness.mjs';
 
 let server, browser, page;
 const pageErrors = [];
@@ -33,10 +36,15 @@ async function waitFor(what, check, ms = 60000) {
 }
 
 // Pixels of the side panel within `tol` of the colour `rgb` (the PNG decoded in the page).
-async function sidePanelPixels(rgb, tol = 6) {
-  const side = (await page.evaluate(() => window.tiltlab.layout())).side_panel;
+const sidePanelPixels = (rgb, tol = 6) => pixels('side_panel', { rgb, tol });
+
+// Pixels of one of the layout's rects (`side_panel`, `view`) matching
+// `rgb` within `tol`, or, with `green`, pixels whose green leads red and
+// blue by 60 (the shaded lift arrows: lighting changes their shade).
+async function pixels(where, { rgb = [0, 0, 0], tol = 6, green = false }) {
+  const side = (await page.evaluate(() => window.tiltlab.layout()))[where];
   const png = await page.screenshot();
-  return page.evaluate(async ({ b64, side, rgb, tol }) => {
+  return page.evaluate(async ({ b64, side, rgb, tol, green }) => {
     const img = new Image();
     img.src = `data:image/png;base64,${b64}`;
     await img.decode();
@@ -49,10 +57,11 @@ async function sidePanelPixels(rgb, tol = 6) {
     const d = ctx.getImageData(x0, y0, x1 - x0, y1 - y0).data;
     let n = 0;
     for (let i = 0; i < d.length; i += 4) {
-      if (Math.abs(d[i] - rgb[0]) <= tol && Math.abs(d[i + 1] - rgb[1]) <= tol && Math.abs(d[i + 2] - rgb[2]) <= tol) n++;
+      if (green ? d[i + 1] > 120 && d[i + 1] > d[i] + 60 && d[i + 1] > d[i + 2] + 60
+        : Math.abs(d[i] - rgb[0]) <= tol && Math.abs(d[i + 1] - rgb[1]) <= tol && Math.abs(d[i + 2] - rgb[2]) <= tol) n++;
     }
     return n;
-  }, { b64: png.toString('base64'), side, rgb, tol });
+  }, { b64: png.toString('base64'), side, rgb, tol, green });
 }
 
 test('the moment-parts section draws its bars, and the parts add to the total', async () => {
@@ -112,5 +121,37 @@ test('the mixer takes a typed yaw moment, flies it from trim and gives the trim 
   after.rpm_command.forEach((r, i) => assert.ok(Math.abs(r - trimmed[i]) < 1e-6, `M${i + 1}: ${r} vs ${trimmed[i]}`));
   await clickControl(page, 'Zero the request');
   await waitFor('the zeroed request', (s) => s.mixer.request_moment_n_m.every((v) => v === 0), 20000);
+  assert.deepEqual(pageErrors, []);
+});
+
+test('the 3D view shows the lift split, the moment arrows and the yaw ledger', async () => {
+  const section = { role: 'collapsing_header' };
+  await clickControl(page, 'View', section);
+  await clickControl(page, 'body axes'); // the y axis is green too: off
+  await sleep(300);
+  const before = await pixels('view', { green: true });
+  await clickControl(page, 'lift and sideways parts');
+  await sleep(500);
+  const lift = await pixels('view', { green: true });
+  console.log('green pixels in the 3D view', { before, lift });
+  assert.ok(lift > before + 100, `lift arrows: ${lift} green pixels, ${before} before`);
+  await clickControl(page, 'moment parts at the centre');
+  await findControl(page, 'moment m/(N m)');
+  await clickControl(page, 'yaw ledger');
+  await sleep(300);
+  fs.mkdirSync(out, { recursive: true });
+  await page.screenshot({ path: path.join(out, `teach-3d-layers-${BACKEND}.png`) });
+  // The ledger is the core's: its parts add to the yaw moment, and the
+  // V-tail's rear pair is the tilted group.
+  const s = await state();
+  const l = s.yaw_ledger;
+  assert.deepEqual(l.tilted, [false, true, false, true]);
+  const sum = l.tilted_sum.sum_n_m + l.upright_sum.sum_n_m + l.other_n_m;
+  assert.ok(Math.abs(sum - l.total_n_m) <= 1e-12 * Math.max(1e-3, Math.abs(l.total_n_m)), `${sum} vs ${l.total_n_m}`);
+  assert.ok(Math.abs(l.total_n_m - s.moment_parts.yaw.total) <= 1e-15, 'the ledger total is the yaw moment');
+  for (const name of ['lift and sideways parts', 'moment parts at the centre', 'yaw ledger', 'body axes']) {
+    await clickControl(page, name);
+  }
+  await clickControl(page, 'View', section);
   assert.deepEqual(pageErrors, []);
 });

@@ -8,7 +8,7 @@
 use glam::DVec3;
 use tiltlab::physics::dynamics::quat_from_euler;
 use tiltlab::physics::effectiveness::static_power_w;
-use tiltlab::physics::moments::{moment_parts, tilt_cost, MomentParts};
+use tiltlab::physics::moments::{moment_parts, tilt_cost, MomentParts, YawLedger};
 use tiltlab::physics::presets::{Preset, VTAIL_TILT_DEG, VTAIL_YAW_MASS_KG};
 use tiltlab::physics::trim::trim;
 use tiltlab::physics::{Environment, State, Vehicle};
@@ -93,6 +93,46 @@ fn vtail_rear_side_forces_add_to_the_drag_torque_yaw() {
     // (the paper reports 470 % in yaw rate).
     let ratio = pulsed.total_n_m.z / normal_yaw;
     assert!(ratio > 3.0, "V-tail / normal yaw moment {ratio}");
+}
+
+/// The yaw ledger the 3D view shows: the V-tail's rear pair is the tilted
+/// group, its side-force and drag-torque yaw are the per-motor parts summed,
+/// and the groups plus the rest make the body's yaw moment.
+#[test]
+fn the_yaw_ledger_groups_the_tilted_motors_and_adds_to_the_yaw_moment() {
+    let prop = apc();
+    let mut v = Preset::VTail.vehicle(&prop);
+    v.mass_kg = VTAIL_YAW_MASS_KG;
+    let (_, pulsed) = yaw_pulse(&v);
+    let ledger = YawLedger::new(&v, &pulsed);
+    assert_eq!(ledger.tilted, vec![false, true, false, true]);
+    let (lever, drag) = yaw_of(&pulsed, &REAR);
+    assert_eq!(ledger.tilted_sum.side_force_n_m, lever);
+    assert_eq!(ledger.tilted_sum.drag_torque_n_m, drag);
+    assert_eq!(ledger.upright_sum.side_force_n_m, 0.0);
+    let (_, front_drag) = yaw_of(&pulsed, &FRONT);
+    assert_eq!(ledger.upright_sum.drag_torque_n_m, front_drag);
+    let sum = ledger.tilted_sum.sum_n_m + ledger.upright_sum.sum_n_m + ledger.other_n_m;
+    assert!(
+        (sum - ledger.total_n_m).abs() <= 1e-12 * ledger.total_n_m.abs(),
+        "{sum} vs {}",
+        ledger.total_n_m
+    );
+    assert_eq!(ledger.total_n_m, pulsed.total_n_m.z);
+    for (e, m) in ledger.motors.iter().zip(&pulsed.per_motor) {
+        assert_eq!(
+            e.sum_n_m,
+            e.drag_torque_n_m + e.side_force_n_m + e.gyroscopic_n_m
+        );
+        assert_eq!(e.side_force_n_m, m.thrust_lever_n_m.z);
+    }
+    // A flat quad has no tilted group: all its yaw is drag torque.
+    let flat = Preset::Normal.vehicle(&prop);
+    let (_, p) = yaw_pulse(&flat);
+    let l = YawLedger::new(&flat, &p);
+    assert!(l.tilted.iter().all(|t| !t));
+    assert_eq!(l.tilted_sum, Default::default());
+    assert_eq!(l.upright_sum.drag_torque_n_m, l.upright_sum.sum_n_m);
 }
 
 #[test]

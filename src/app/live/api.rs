@@ -105,6 +105,10 @@ pub struct LiveState {
     /// `yaw`), `per_motor` (`thrust_lever`, `drag_torque`, `gyroscopic`),
     /// `other` (disturbance and rotor drag) and `total` (physics::moments).
     pub moment_parts: Option<crate::physics::PerAxis<crate::physics::moments::AxisParts>>,
+    /// The yaw ledger the 3D view can show: each motor's yaw by mechanism
+    /// (`drag_torque_n_m`, `side_force_n_m`, `gyroscopic_n_m`, `sum_n_m`),
+    /// the tilted and upright motors summed apart, and the total, N m.
+    pub yaw_ledger: Option<crate::physics::moments::YawLedger>,
     /// The mixer's request and the speeds that make it at trim (None without a trim).
     pub mixer: Option<crate::app::live::MixerState>,
 }
@@ -115,6 +119,7 @@ impl LiveSim {
         let s = self.state();
         let e = s.euler_rad();
         let out = self.motor_outputs();
+        let parts = self.main.moment_parts().ok();
         LiveState {
             t: self.t_s(),
             roll: e.roll,
@@ -162,7 +167,10 @@ impl LiveSim {
                 self.sticks.yaw,
                 self.sticks.throttle,
             ],
-            moment_parts: self.main.moment_parts().ok().map(|p| p.by_axis()),
+            moment_parts: parts.as_ref().map(|p| p.by_axis()),
+            yaw_ledger: parts
+                .as_ref()
+                .map(|p| crate::physics::moments::YawLedger::new(self.vehicle(), p)),
             mixer: self.mixer_state(),
             ghosts: self
                 .ghosts

@@ -56,10 +56,26 @@ pub fn fine_slider(
 pub fn view_options_ui(ui: &mut egui::Ui, camera: &mut OrbitCamera, scene: &mut SceneOptions) {
     ui.checkbox(&mut camera.follow, "follow the vehicle");
     ui.checkbox(&mut scene.show_drag_torque, "drag-torque vectors");
+    ui.checkbox(&mut scene.show_lift_split, "lift and sideways parts")
+        .on_hover_text("each motor's thrust as the part along up (lift) and the part across it");
+    ui.checkbox(&mut scene.show_moment_parts, "moment parts at the centre")
+        .on_hover_text(
+            "the body moment by mechanism (thrust lever, drag torque, gyroscopic, other) \
+             and its total, as arrows along the body axes x roll, y pitch, z yaw",
+        );
+    ui.checkbox(&mut scene.show_yaw_ledger, "yaw ledger")
+        .on_hover_text("each motor's yaw by mechanism, the tilted motors summed apart");
     ui.checkbox(&mut scene.show_axes, "body axes");
     ui.checkbox(&mut scene.show_grid, "ground grid");
     ui.checkbox(&mut scene.show_trail, "flight path");
     ui.add(egui::Slider::new(&mut scene.thrust_scale_m_per_n, 0.01..=0.2).text("thrust arrow m/N"));
+    if scene.show_moment_parts {
+        ui.add(
+            egui::Slider::new(&mut scene.moment_scale_m_per_n_m, 0.2..=20.0)
+                .logarithmic(true)
+                .text("moment m/(N m)"),
+        );
+    }
 }
 
 /// The share link and the scenario download (the PX4 panel follows it).

@@ -68,8 +68,9 @@ pub fn motor_speeds_ui(
                         *o += all - all_before;
                     }
                 }
+                // Wrapped: the reading goes under its slider in a narrow panel.
                 for (i, o) in offsets.iter_mut().enumerate() {
-                    ui.horizontal(|ui| {
+                    ui.horizontal_wrapped(|ui| {
                         moved |= fine_slider(ui, o, -3000.0..=3000.0, format!("M{} Δrpm", i + 1))
                             .on_hover_text(format!(
                                 "M{}'s offset from its trim speed, {:.0} rpm",
@@ -95,7 +96,7 @@ pub fn motor_speeds_ui(
                 changed |=
                     fine_slider(ui, &mut config.base_rpm, 0.0..=12000.0, "base rpm").changed();
                 for (i, m) in config.motors.iter_mut().enumerate() {
-                    ui.horizontal(|ui| {
+                    ui.horizontal_wrapped(|ui| {
                         changed |= fine_slider(
                             ui,
                             &mut m.delta_rpm,

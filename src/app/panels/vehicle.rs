@@ -208,9 +208,10 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim, sections: &mut Sections) {
         changed |= ui
             .add(egui::Slider::new(&mut config.arm_m, 0.05..=0.5).text("arm m"))
             .changed();
-        egui::CollapsingHeader::new("Options beyond the paper (off in the presets)")
+        egui::CollapsingHeader::new("Options beyond the paper")
             .id_salt("options")
             .show(ui, |ui| {
+                ui.label(RichText::new("All off in the presets, as in the paper.").small());
                 let o = &mut config.options;
                 let mut slider = |ui: &mut egui::Ui,
                                   v: &mut f64,

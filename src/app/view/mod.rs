@@ -3,6 +3,7 @@
 pub mod camera;
 pub mod render;
 pub mod scene;
+pub mod teach;
 
 use std::sync::Arc;
 
@@ -47,6 +48,18 @@ pub fn build_mesh(live: &LiveSim, opts: &SceneOptions) -> scene::Mesh {
             opts,
             Some(tint),
         );
+    }
+    if opts.show_lift_split || opts.show_moment_parts {
+        // No parts (a vehicle the model refuses) draws no teaching arrows;
+        // the panels say why.
+        if let Ok(parts) = live.main.moment_parts() {
+            if opts.show_lift_split {
+                teach::add_lift_split(&mut mesh, live.vehicle(), state, &parts, opts);
+            }
+            if opts.show_moment_parts {
+                teach::add_moment_parts(&mut mesh, state, &parts, opts);
+            }
+        }
     }
     if opts.show_grid {
         let around = render_from_nav(state.position_nav_m);
@@ -155,6 +168,9 @@ pub fn scene_ui(
         Color32::from_gray(210),
     );
     scene_key(&painter, rect, live, scene);
+    if scene.show_yaw_ledger {
+        yaw_ledger(&painter, rect, live);
+    }
     if let Some(dropped_s) = live.recently_behind() {
         // A passing notice over the view (it goes 3 s of flight after the
         // last drop), so the panel's layout does not move under the pointer.
@@ -170,6 +186,26 @@ pub fn scene_ui(
             Color32::from_rgb(230, 160, 0),
         );
     }
+}
+
+/// The yaw ledger over the view's left side, on a dark plate.
+fn yaw_ledger(painter: &egui::Painter, rect: egui::Rect, live: &LiveSim) {
+    let Ok(parts) = live.main.moment_parts() else {
+        return;
+    };
+    let ledger = crate::physics::moments::YawLedger::new(live.vehicle(), &parts);
+    let galley = painter.layout_no_wrap(
+        teach::yaw_ledger_text(&ledger),
+        egui::FontId::monospace(12.0),
+        Color32::from_gray(225),
+    );
+    let at = rect.left_top() + egui::vec2(8.0, 48.0);
+    painter.rect_filled(
+        egui::Rect::from_min_size(at, galley.size()).expand(4.0),
+        4.0,
+        Color32::from_black_alpha(170),
+    );
+    painter.galley(at, galley, Color32::from_gray(225));
 }
 
 /// What the colours and lines of the 3D view mean, in its bottom-right corner.
@@ -205,6 +241,22 @@ fn scene_key(painter: &egui::Painter, rect: egui::Rect, live: &LiveSim, scene: &
             "― drag-torque reaction −s Q d".into(),
             c(scene::colors::DRAG_TORQUE),
         ));
+    }
+    if scene.show_lift_split {
+        rows.push(("― lift: thrust along up".into(), c(teach::colors::LIFT)));
+        rows.push((
+            "― sideways: thrust across up (lift + sideways = thrust)".into(),
+            c(teach::colors::SIDEWAYS),
+        ));
+    }
+    if scene.show_moment_parts {
+        for (name, colour) in crate::app::panels::moments::MECHANISMS
+            .iter()
+            .zip(crate::app::panels::moments::MECHANISM_COLOURS)
+        {
+            rows.push((format!("― moment: {name}, N m along a body axis"), colour));
+        }
+        rows.push(("― moment: total".into(), Color32::WHITE));
     }
     for (i, g) in live.ghosts.iter().enumerate() {
         rows.push((

@@ -50,6 +50,14 @@ pub struct SceneOptions {
     /// Drag-torque arrow length per N m, m/(N m).
     pub torque_scale_m_per_n_m: f32,
     pub show_drag_torque: bool,
+    /// Each motor's thrust as its lift (along up) and sideways parts.
+    pub show_lift_split: bool,
+    /// The moment parts about the centre of gravity, per mechanism and body axis.
+    pub show_moment_parts: bool,
+    /// Moment-part arrow length per N m, m/(N m).
+    pub moment_scale_m_per_n_m: f32,
+    /// The yaw ledger over the view: each motor's yaw by mechanism.
+    pub show_yaw_ledger: bool,
     pub show_axes: bool,
     pub show_grid: bool,
     pub show_trail: bool,
@@ -64,6 +72,10 @@ impl Default for SceneOptions {
             resultant_scale_m_per_n: 0.025,
             torque_scale_m_per_n_m: 3.0,
             show_drag_torque: false,
+            show_lift_split: false,
+            show_moment_parts: false,
+            moment_scale_m_per_n_m: 2.0,
+            show_yaw_ledger: false,
             show_axes: true,
             show_grid: true,
             show_trail: true,
@@ -81,6 +93,11 @@ pub struct Mesh {
     pub labels: Vec<(Vec3, String)>,
     /// Where each thrust arrow starts and ends (render coordinates), for tests and overlays.
     pub thrust_arrows: Vec<(Vec3, Vec3)>,
+    /// Each motor's thrust split, when shown: (start, the lift arrow's tip,
+    /// the sideways arrow's tip, which is the thrust arrow's tip).
+    pub lift_arrows: Vec<(Vec3, Vec3, Vec3)>,
+    /// The moment-part arrows, when shown: (name, start, tip).
+    pub moment_arrows: Vec<(String, Vec3, Vec3)>,
 }
 
 /// The vehicle's pose in render coordinates.
@@ -321,7 +338,7 @@ pub fn add_vehicle(
             12,
             tint(colors::ARM),
         );
-        let disc_c = hub_r + axis_r * 0.016;
+        let disc_c = disc_centre(&pose, m);
         let mut disc = rotor;
         disc[3] = 0.55;
         mesh.cylinder(disc_c, disc_c + axis_r * 0.003, disc_r, 32, tint(disc));
@@ -394,6 +411,11 @@ pub fn add_vehicle(
                 .push((centre + pose.dir(axis) * 0.15, name.to_owned()));
         }
     }
+}
+
+/// The centre of motor `m`'s rotor disc (where its thrust arrow starts), render coordinates.
+pub fn disc_centre(pose: &Pose, m: &crate::physics::Motor) -> Vec3 {
+    pose.point(m.position_body_m) + pose.dir(m.thrust_dir_body()) * 0.016
 }
 
 /// A square ground grid at nav z = 0 (render y = 0), `half` m each way, every `step` m,
