@@ -143,6 +143,24 @@ impl WebHandle {
         Ok(self.app()?.share_link())
     }
 
+    /// `window.tiltlab.lesson()` as JSON: `{id, step, steps, answered, phase,
+    /// values, lessons}` (step 1-based; id null when no lesson is open).
+    #[wasm_bindgen]
+    pub fn lesson(&self) -> Result<String, JsValue> {
+        serde_json::to_string(&self.app()?.lessons.state())
+            .map_err(|e| JsValue::from_str(&e.to_string()))
+    }
+
+    /// `window.tiltlab.lessonGo(id, step)`: opens lesson `id` at `step`
+    /// (1-based); throws naming what is wrong (nothing changes then).
+    #[wasm_bindgen(js_name = lessonGo)]
+    pub fn lesson_go(&self, id: &str, step: usize) -> Result<(), JsValue> {
+        let mut app = self.app()?;
+        let result = app.lesson_go(id, step);
+        app.request_repaint();
+        result.map_err(|e| JsValue::from_str(&e.to_string()))
+    }
+
     /// Where the last frame put the side panel, the 3D view and the plots, as JSON.
     #[wasm_bindgen]
     pub fn layout(&self) -> Result<String, JsValue> {

@@ -43,6 +43,10 @@ async function main() {
     shareLink: () => call(() => handle.shareLink()),
     // Where the last frame put the side panel, 3D view and plots, in CSS pixels of the canvas.
     layout: () => call(() => JSON.parse(handle.layout())),
+    // The open lesson: { id, step (from 1), steps, answered, phase, values, lessons }.
+    lesson: () => call(() => JSON.parse(handle.lesson())),
+    // Opens lesson `id` at `step` (from 1); throws naming what is wrong.
+    lessonGo: (id, step) => call(() => handle.lessonGo(String(id), Number(step) || 1)),
     // The panic message once the app has panicked, else null.
     panicked: () => (handle.hasPanicked() ? (handle.panicMessage() || 'unknown panic') : null),
     startedMs: null,

@@ -57,7 +57,8 @@ impl Help {
     }
 
     /// The menu bar: View (UI scale) and Help.
-    pub fn menu_bar(&mut self, ui: &mut egui::Ui) {
+    /// The menu bar; `lessons_open` is set when "Lessons" is pressed.
+    pub fn menu_bar(&mut self, ui: &mut egui::Ui, lessons_open: &mut bool) {
         // Menus stay open on a click (choose a scale, see it, choose again).
         let config = egui::containers::menu::MenuConfig::new()
             .close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
@@ -80,6 +81,13 @@ impl Help {
                     self.open = true;
                 }
             });
+            if ui
+                .button("Lessons")
+                .on_hover_text("guided lessons: why tilted motors turn the vehicle")
+                .clicked()
+            {
+                *lessons_open = true;
+            }
             ui.label(
                 RichText::new(format!("UI scale {:.0} %", ui.ctx().zoom_factor() * 100.0)).weak(),
             );
@@ -87,7 +95,8 @@ impl Help {
     }
 
     /// The welcome window over the 3D view: three steps and the shortcuts.
-    pub fn window(&mut self, ctx: &egui::Context) {
+    /// The welcome; `lessons_open` is set when "Lessons" is pressed.
+    pub fn window(&mut self, ctx: &egui::Context, lessons_open: &mut bool) {
         if !self.open {
             return;
         }
@@ -116,9 +125,19 @@ impl Help {
                 {
                     ui.label(format!("{}. {step}", n + 1));
                 }
-                if ui.button("Start exploring").clicked() {
-                    self.open = false;
-                }
+                ui.horizontal_wrapped(|ui| {
+                    if ui.button("Start exploring").clicked() {
+                        self.open = false;
+                    }
+                    if ui
+                        .button("Take a lesson")
+                        .on_hover_text("guided lessons: predict, fly it, see the model's numbers")
+                        .clicked()
+                    {
+                        self.open = false;
+                        *lessons_open = true;
+                    }
+                });
                 ui.add_space(4.0);
                 ui.label(RichText::new("Keys").strong());
                 egui::ScrollArea::vertical()

@@ -8,6 +8,7 @@ pub mod config;
 pub mod error;
 pub mod frame_history;
 pub mod help;
+pub mod lessons;
 pub mod live;
 mod open;
 mod panel_width;
@@ -77,6 +78,9 @@ struct Session {
     /// The welcome was closed once: it does not open by itself again.
     #[serde(default)]
     welcome_seen: bool,
+    /// Each lesson's step reached, the answers and the lessons finished.
+    #[serde(default)]
+    lessons: lessons::Progress,
 }
 
 /// Where the last frame put the parts of the window, in CSS pixels of the
@@ -150,6 +154,10 @@ pub struct TiltlabApp {
     actions: Vec<Action>,
     /// The side panel's width the user chose, given back after a clamp.
     side_width: panel_width::PanelWidth,
+    /// The lessons, the one open and the student's progress.
+    pub lessons: lessons::Lessons,
+    /// The lessons' Markdown layout cache.
+    markdown: egui_commonmark::CommonMarkCache,
     /// To wake the app up after a change from outside (the embedding API).
     ctx: egui::Context,
 }
@@ -188,6 +196,8 @@ impl TiltlabApp {
             welcome_seen: false,
             actions: Vec::new(),
             side_width: Default::default(),
+            lessons: Default::default(),
+            markdown: Default::default(),
             ctx: cc.egui_ctx.clone(),
         };
         if options.restore {
@@ -280,6 +290,9 @@ impl TiltlabApp {
                         self.live.notice = Some(e.to_string());
                     }
                 }
+                Ok(text) if crate::studies::lessons::looks_like_lesson(&text) => {
+                    self.open_lesson_text(&name, &text)
+                }
                 Ok(text) => self.open_scenario_text(&name, &text),
                 Err(e) => self.live.notice = Some(format!("{name}: {e}")),
             }
@@ -311,6 +324,7 @@ impl TiltlabApp {
         // Sliders narrow with the panel (egui's are 100 points), so that a
         // slider, its value and its label fit a narrow panel's row.
         ui.spacing_mut().slider_width = (ui.available_width() - 175.0).clamp(40.0, 100.0);
+        self.sections.content_right = Some(ui.max_rect().right());
         let s = &mut self.sections;
         vehicle::run_ui(ui, &mut self.live);
         ui.separator();
@@ -370,7 +384,7 @@ impl eframe::App for TiltlabApp {
         self.update_fragment();
 
         let window = ui.max_rect();
-        egui::Panel::top("menu").show(ui, |ui| self.help.menu_bar(ui));
+        egui::Panel::top("menu").show(ui, |ui| self.help.menu_bar(ui, &mut self.lessons.list_open));
         // Resizable by its edge, never wider than 45 % of the window (the 3D
         // view keeps the rest), and not growing as sections open: the scroll
         // area takes the panel's width and wraps or clips what is wider.
@@ -432,7 +446,16 @@ impl eframe::App for TiltlabApp {
         };
         panels::vehicle::result_card(ui.ctx(), &mut self.live);
         panels::vehicle::runaway_card(ui.ctx(), &mut self.live);
-        self.help.window(ui.ctx());
+        self.help.window(ui.ctx(), &mut self.lessons.list_open);
+        let mut c = panels::lesson::LessonCtx {
+            live: &mut self.live,
+            sections: &mut self.sections,
+            camera: &mut self.camera,
+            markdown: &mut self.markdown,
+            at: egui::pos2(side.max.x + 12.0, 48.0),
+        };
+        panels::lesson::list_window(ui.ctx(), &mut self.lessons, &mut c);
+        panels::lesson::step_window(ui.ctx(), &mut self.lessons, &mut c);
         self.validation.result_window(ui.ctx());
         if let Some(p) = &mut self.picker {
             if !p.ui(ui.ctx(), &self.dropped) {
@@ -453,6 +476,7 @@ impl eframe::App for TiltlabApp {
             gains: self.live.gains.clone(),
             ui_scale: Some(self.ctx.zoom_factor()),
             welcome_seen: self.welcome_seen,
+            lessons: self.lessons.progress.clone(),
         };
         eframe::set_value(storage, STORAGE_KEY, &session);
     }

@@ -10,6 +10,19 @@ impl TiltlabApp {
     /// notice and the current configuration stays.
     pub fn open_fragment(&mut self, fragment: &str) {
         let refused = |e: AppError| format!("{e}; kept the current configuration");
+        match crate::app::lessons::parse_link(fragment) {
+            Ok(Some((id, step))) => {
+                if let Err(e) = self.lesson_go(&id, step) {
+                    self.live.notice = Some(refused(e));
+                }
+                return;
+            }
+            Ok(None) => {}
+            Err(e) => {
+                self.live.notice = Some(refused(e));
+                return;
+            }
+        }
         // Both parts are read before anything is applied.
         let view = match share::ShareView::from_fragment(fragment) {
             Ok(v) => v,
@@ -65,6 +78,31 @@ impl TiltlabApp {
         }
     }
 
+    /// Opens lesson `id` at `step` (1-based), closing the welcome.
+    pub fn lesson_go(&mut self, id: &str, step: usize) -> Result<(), AppError> {
+        let step = step
+            .checked_sub(1)
+            .ok_or_else(|| AppError::field("lesson step", "steps are numbered from 1"))?;
+        self.lessons
+            .go(id, step, &mut self.live, &mut self.sections)?;
+        self.help.open = false;
+        Ok(())
+    }
+
+    /// Opens a dropped or chosen lesson file (TOML with `[[step]]`).
+    pub fn open_lesson_text(&mut self, name: &str, text: &str) {
+        match crate::studies::lessons::Lesson::from_toml(text).and_then(|l| l.check().map(|()| l)) {
+            Ok(lesson) => {
+                let id = lesson.id.clone();
+                self.lessons.add(lesson);
+                if let Err(e) = self.lessons.go(&id, 0, &mut self.live, &mut self.sections) {
+                    self.live.notice = Some(format!("{name}: {e}"));
+                }
+            }
+            Err(e) => self.live.notice = Some(format!("{name}: {e}")),
+        }
+    }
+
     /// Opens a dropped or chosen scenario file.
     pub fn open_scenario_text(&mut self, name: &str, text: &str) {
         let scenario = crate::formats::scenario::ScenarioFile::from_toml(text)
@@ -97,6 +135,7 @@ impl TiltlabApp {
 
     pub(super) fn restore(&mut self, s: Session) {
         self.welcome_seen = s.welcome_seen;
+        self.lessons.progress = s.lessons;
         self.help.open = !s.welcome_seen;
         if let Some(z) = s.ui_scale.filter(|z| z.is_finite()) {
             self.ctx.set_zoom_factor(z.clamp(0.5, 3.0));
@@ -138,7 +177,12 @@ impl TiltlabApp {
             // Whatever came of it, the URL shows the configuration now in use.
             self.shared_fragment = None;
         }
-        let fragment = self.live.config.to_fragment();
+        // In a lesson the URL is the lesson's link (a reload or a copied
+        // address opens the same step); else the configuration's.
+        let fragment = match self.lessons.current() {
+            Some((l, s, _)) => format!("lesson={}&step={}", l.id, s + 1),
+            None => self.live.config.to_fragment(),
+        };
         if self.shared_fragment.as_deref() != Some(fragment.as_str()) {
             if let Err(e) = platform::write_fragment(&fragment) {
                 self.live.notice = Some(e.to_string());

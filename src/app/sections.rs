@@ -3,28 +3,21 @@
 
 use std::collections::BTreeSet;
 
-/// Every section a share link may name, as its header reads.
-pub const SECTIONS: [&str; 13] = [
-    "Flight mode",
-    "Manoeuvres (paper, from trim)",
-    "Motor speeds",
-    "Tilts and spins",
-    "Vehicle",
-    "Control effectiveness",
-    "Why it turns (moment parts)",
-    "Mixer (moment to motor speeds)",
-    "Compare configurations",
-    "Tilt sweep",
-    "Validation replay (flight log)",
-    "View",
-    "Share and keep",
-];
+/// Every section a share link or a lesson may name, as its header reads
+/// (the list lives with the lesson format, which checks names without the app).
+pub use crate::studies::lessons::SECTION_NAMES as SECTIONS;
 
 /// Which sections are open, and a set to open on the next frame.
 #[derive(Clone, Debug, Default)]
 pub struct Sections {
     open: BTreeSet<&'static str>,
     pending: Option<BTreeSet<String>>,
+    /// Sections a lesson's step shows but locks (their controls disabled).
+    locked: BTreeSet<String>,
+    /// The right edge of the side panel's content this frame: each
+    /// section's body is held to it, so that a row too wide in one section
+    /// (which egui lets widen its parent) does not widen the sections after it.
+    pub content_right: Option<f32>,
 }
 
 impl Sections {
@@ -60,13 +53,38 @@ impl Sections {
         if let Some(p) = &self.pending {
             header = header.open(Some(p.contains(name)));
         }
-        let r = header.show(ui, add);
+        let locked = self.locked.contains(name);
+        let right = self.content_right;
+        let r = header.show(ui, |ui| {
+            if let Some(right) = right {
+                ui.set_max_width((right - ui.max_rect().left()).max(40.0));
+            }
+            if locked {
+                ui.label(
+                    egui::RichText::new("locked by the lesson's step")
+                        .small()
+                        .weak(),
+                );
+                ui.disable();
+            }
+            add(ui)
+        });
         if r.openness > 0.5 {
             self.open.insert(name);
         } else {
             self.open.remove(name);
         }
         r.body_returned
+    }
+
+    /// Locks these sections (and unlocks the others).
+    pub fn set_locked(&mut self, names: &[String]) {
+        self.locked = names.iter().cloned().collect();
+    }
+
+    /// Whether a section is locked.
+    pub fn is_locked(&self, name: &str) -> bool {
+        self.locked.contains(name)
     }
 
     /// The sections open in the last frame, in [`SECTIONS`] order.

@@ -18,6 +18,7 @@ macro_rules! outln {
 mod analyse;
 mod bench;
 mod csv_out;
+mod lesson;
 mod mix;
 mod paper;
 mod replay;
@@ -123,6 +124,11 @@ enum Command {
         #[command(subcommand)]
         command: PropellerCommand,
     },
+    /// Lesson files: check them (configurations trim, placeholders name real quantities).
+    Lesson {
+        #[command(subcommand)]
+        command: lesson::Command,
+    },
 }
 
 #[derive(Subcommand, Debug)]
@@ -151,6 +157,7 @@ enum PropellerCommand {
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Mix(args) => mix::run(&args),
+        Command::Lesson { command } => lesson::run(&command),
         Command::Replay(args) => {
             let json = args.json;
             let (s, _) = replay::run(args)?;

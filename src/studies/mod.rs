@@ -3,5 +3,6 @@
 
 pub mod bench;
 pub mod experiments;
+pub mod lessons;
 pub mod replay;
 pub mod sweep;

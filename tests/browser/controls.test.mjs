@@ -37,6 +37,10 @@ const SKIP = [
   // It appears only when open-loop flight has tumbled or flown off, which the
   // walk may or may not bring about.
   { role: 'button', label: 'Back to trim', reason: 'on the runaway card, shown only after a tumble; first_use.test.mjs clicks it' },
+  // The lesson list closes when a lesson starts, taking the other Start
+  // buttons with it; Back leaves the step that showed it.
+  { role: 'button', prefix: 'Start: ', reason: 'starts its lesson and closes the list with the other Start buttons; lessons.test.mjs clicks every one' },
+  { role: 'button', label: 'Back', reason: 'goes to the step before, where it is not shown on the first; lessons.test.mjs clicks it' },
 ];
 
 // Smaller than the app tests' 1280 x 800: SwiftShader draws about twice as
@@ -282,10 +286,11 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
 
   // The same control under another row label or index (a row whose label changed).
   const sameControl = (k) => k.split('|').filter((_, i) => i !== 2 && i !== 4).join('|');
-  const skipReason = (c) => SKIP.find((s) => s.role === c.role && (!s.label || s.label === c.label))?.reason;
+  const skipReason = (c) => SKIP.find((s) => s.role === c.role && (!s.label || s.label === c.label) && (!s.prefix || (c.label || '').startsWith(s.prefix)))?.reason;
   // Radios pressed earlier and now off: pressing one again may enable controls
   // that a mode disabled (the motor sliders under the stabilised mode).
   const retried = new Map(); // radio key -> times pressed again
+  let overflowSeen = '';
   const groups = [];
   for (;;) {
     assert.ok(Date.now() - started < WALK_BUDGET_MS, `the walk took over ${WALK_BUDGET_MS / 1000} s (${presses} presses)`);
@@ -355,6 +360,17 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
       }
     }
     assert.deepEqual(pageErrors.slice(errorsBefore), [], `pressing ${describe(next)}: the page threw`);
+    // Controls of the side panel that now reach past its right edge (where
+    // they are clipped): said once, with the press after which they appeared.
+    {
+      const side = (await page.evaluate(() => window.tiltlab.layout())).side_panel;
+      const past = result.list.filter((c) => c.rect && c.rect[0] < side[2] - 2 && c.rect[0] >= side[0] && c.rect[2] > side[2] + 1 && c.role !== 'splitter' && c.role !== 'scroll_bar');
+      const now = past.map(describe).sort().join(', ');
+      if (now !== overflowSeen) {
+        if (now) console.log(`  after ${describe(next)}: past the side panel's edge (${side[2].toFixed(0)} px): ${now}`);
+        overflowSeen = now;
+      }
+    }
     // press() read the controls of a frame after the input: frames keep coming.
     list = result.list;
     const revealed = new Set(list.map(keyOf).filter((k) => !found.has(k)));

@@ -9,9 +9,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { root, serveDist, launch, openApp, closeAll, sleep, findControl, clickControl } from './harness.mjs';
-
-const cargoTarget = process.env.CARGO_TARGET_DIR ? path.resolve(root, process.env.CARGO_TARGET_DIR) : path.join(root, 'target');
+import { root, cargoTarget, serveDist, launch, openApp, closeAll, sleep, findControl, clickControl } from './harness.mjs';
 
 let server, browser, context, page, url;
 const pageErrors = [];

@@ -15,6 +15,8 @@ export const root = path.resolve(path.dirname(new URL(import.meta.url).pathname)
 // TILTLAB_DIST: another built site (default dist/).
 export const dist = process.env.TILTLAB_DIST ? path.resolve(process.env.TILTLAB_DIST) : path.join(root, 'dist');
 export const out = path.join(root, 'target/test-images');
+// Where cargo put the native build (`tiltlab paper --json` gives the reference figures).
+export const cargoTarget = process.env.CARGO_TARGET_DIR ? path.resolve(root, process.env.CARGO_TARGET_DIR) : path.join(root, 'target');
 
 export const BACKEND = (process.env.TILTLAB_BACKEND || 'webgl2').toLowerCase();
 if (!['webgl2', 'webgpu'].includes(BACKEND)) {

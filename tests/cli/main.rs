@@ -7,6 +7,7 @@ mod analyse;
 use std::path::PathBuf;
 use std::process::Command;
 
+mod lesson;
 mod mix;
 
 fn bin() -> Command {

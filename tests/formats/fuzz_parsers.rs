@@ -272,3 +272,61 @@ proptest! {
         }
     }
 }
+
+const LESSON: &str = include_str!("../../assets/lessons/vtail-yaw.toml");
+
+/// A lesson text: parsed and checked, or refused with one line naming a key.
+fn lesson(text: &str) {
+    use tiltlab::studies::lessons::Lesson;
+    match Lesson::from_toml(text).and_then(|l| l.check().map(|()| l)) {
+        Ok(l) => assert!(!l.steps.is_empty()),
+        Err(e) => named(&e.to_string()),
+    }
+}
+
+/// Words a hostile lesson might put where a value goes.
+const NASTY_WORDS: &[&str] = &[
+    "{peak_rate_rad_s",
+    "{nope}",
+    "{ratio_to_preset}",
+    "{ratio_to_preset:mars}",
+    "{peak_rate_rad_s:normal}",
+    "\"hover\"",
+    "\"quad\"",
+    "-1",
+    "99",
+    "nan",
+    "\"\"",
+    "[]",
+    "{}",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(1000), failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn lesson_toml_with_hostile_numbers_and_cuts(k in 0usize..20, v in proptest::sample::select(NASTY), cut in 0usize..LESSON.len()) {
+        lesson(&swap_number(LESSON, k, v));
+        let cut = (0..=cut).rev().find(|c| LESSON.is_char_boundary(*c)).unwrap_or(0);
+        lesson(&LESSON[..cut]);
+    }
+
+    #[test]
+    fn lesson_toml_with_hostile_words(line in 0usize..60, w in proptest::sample::select(NASTY_WORDS)) {
+        // The value of one `key = value` line replaced by a hostile word.
+        let text: Vec<String> = LESSON
+            .lines()
+            .enumerate()
+            .map(|(i, l)| match l.split_once(" = ") {
+                Some((k, _)) if i == line => format!("{k} = {w}"),
+                _ => l.to_owned(),
+            })
+            .collect();
+        lesson(&text.join("\n"));
+    }
+
+    #[test]
+    fn lesson_random_text(text in "\\PC{0,400}") {
+        lesson(&text);
+    }
+}

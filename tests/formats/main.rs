@@ -3,6 +3,7 @@
 #![allow(clippy::unwrap_used)]
 
 mod fuzz_parsers;
+mod lessons;
 mod propeller_library;
 // Runs the `tiltlab` binary (CARGO_BIN_EXE_tiltlab needs its `cli` feature).
 #[cfg(feature = "cli")]

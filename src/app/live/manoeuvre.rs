@@ -28,6 +28,11 @@ pub struct Manoeuvre {
     pub(super) base_rpm: Vec<f64>,
     /// The peak rate about the manoeuvre's axis so far, rad/s.
     pub peak_rate_rad_s: f64,
+    /// The peak rate about the other two axes within 0.5 s of the input, rad/s.
+    pub peak_cross_rate_rad_s: f64,
+    /// The peak of the rotors' gyroscopic moment (all motors, vector norm)
+    /// within 0.5 s of the input, N m.
+    pub peak_gyroscopic_n_m: f64,
     /// Whether the watch window is over (the run is paused and held).
     pub done: bool,
     /// The configuration before the manoeuvre changed it (mass, speeds).
@@ -50,6 +55,11 @@ pub struct ManoeuvreResult {
     pub flown: &'static str,
     /// The peak |rate| about the axis within 0.5 s of the input, rad/s.
     pub peak_rate_rad_s: f64,
+    /// The peak |rate| about the other two axes within 0.5 s of the input, rad/s.
+    pub peak_cross_rate_rad_s: f64,
+    /// The peak gyroscopic moment (vector norm over all motors) within 0.5 s
+    /// of the input, N m.
+    pub peak_gyroscopic_n_m: f64,
     /// The same manoeuvre on each preset, each from its own trim (the CLI's
     /// `tiltlab paper` figures).
     pub presets: Vec<PresetPeak>,
@@ -168,6 +178,8 @@ impl LiveSim {
             run: sc.run,
             base_rpm: trimmed,
             peak_rate_rad_s: 0.0,
+            peak_cross_rate_rad_s: 0.0,
+            peak_gyroscopic_n_m: 0.0,
             done: false,
             restore,
         });
@@ -225,6 +237,20 @@ impl LiveSim {
             let rate = m.experiment.axis().of(self.main.state().rate_body_rad_s);
             m.peak_rate_rad_s = m.peak_rate_rad_s.max(rate.abs());
         }
+        if t >= t0 && t <= t0 + PEAK_WINDOW_S + 1e-9 {
+            let w = self.main.state().rate_body_rad_s;
+            let axis = m.experiment.axis();
+            let cross = Axis::ALL
+                .into_iter()
+                .filter(|a| *a != axis)
+                .map(|a| a.of(w).abs())
+                .fold(0.0, f64::max);
+            m.peak_cross_rate_rad_s = m.peak_cross_rate_rad_s.max(cross);
+            if let Ok(parts) = self.main.moment_parts() {
+                let gyro: glam::DVec3 = parts.per_motor.iter().map(|p| p.gyroscopic_n_m).sum();
+                m.peak_gyroscopic_n_m = m.peak_gyroscopic_n_m.max(gyro.length());
+            }
+        }
         if t > t0 + PEAK_WINDOW_S && self.last_peak.is_none() {
             self.last_peak = Some(PeakReport {
                 experiment: m.experiment.key(),
@@ -241,6 +267,8 @@ impl LiveSim {
                 axis: experiment.axis(),
                 flown: self.config.preset_key(),
                 peak_rate_rad_s: peak,
+                peak_cross_rate_rad_s: m.peak_cross_rate_rad_s,
+                peak_gyroscopic_n_m: m.peak_gyroscopic_n_m,
                 presets: Preset::ALL
                     .into_iter()
                     .map(|preset| preset_peak(preset, experiment))

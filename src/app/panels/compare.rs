@@ -57,7 +57,7 @@ pub fn compare_ui(ui: &mut egui::Ui, live: &mut LiveSim, scene: &mut SceneOption
     }
     let mut remove = None;
     for (i, g) in live.ghosts.iter().enumerate() {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label(format!("ghost {}: {}", i + 1, g.label));
             if ui.small_button("remove").clicked() {
                 remove = Some(i);

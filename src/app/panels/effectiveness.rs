@@ -26,7 +26,12 @@ pub fn effectiveness_ui(ui: &mut egui::Ui, live: &LiveSim) {
             {
                 ui.label(*row);
                 for i in 0..v.motors.len() {
-                    ui.monospace(format!("{:+.3}", a[(r, i)]));
+                    // Small: six columns fit the panel's default width.
+                    ui.label(
+                        RichText::new(format!("{:+.3}", a[(r, i)]))
+                            .monospace()
+                            .size(11.0),
+                    );
                 }
                 ui.end_row();
             }

@@ -86,7 +86,7 @@ impl FlightPanel {
 
     pub fn ui(&mut self, ui: &mut egui::Ui, live: &mut LiveSim) {
         let stab = live.stabilised();
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             if ui.radio(!stab, "direct motor commands").clicked() && stab {
                 // Turning the controller off cannot fail: the sliders take over.
                 if let Err(e) = live.set_stabilised(false) {
@@ -171,7 +171,7 @@ fn gains_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             .changed();
         changed |= ui.radio_value(&mut g.mode, Mode::Rate, "rates").changed();
     });
-    // One row per gain, one column per axis, the axes named above the columns.
+    // The per-axis gains: (name, meaning, values for roll, pitch, yaw, drag speed).
     let rows: [(&str, &str, &mut [f64; 3], f64); 5] = [
         (
             "attitude P 1/s",
@@ -204,27 +204,38 @@ fn gains_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             1.0,
         ),
     ];
-    egui::Grid::new("gain-rows").num_columns(4).show(ui, |ui| {
-        ui.label("");
+    // Each gain's name on its own row and its three values (roll, pitch,
+    // yaw) under it, sharing the panel's width: a drag to a large gain does
+    // not widen the row past the panel's edge.
+    let gap = ui.spacing().item_spacing.x;
+    let value_w = ((ui.available_width() - 2.0 * gap) / 3.0).clamp(40.0, 90.0);
+    let value_h = ui.spacing().interact_size.y;
+    ui.horizontal(|ui| {
         for axis in crate::physics::Axis::ALL {
-            ui.label(RichText::new(axis.to_string()).weak())
-                .on_hover_text(format!(
-                    "the {axis} axis: body {}",
-                    ["x", "y", "z"][axis.index()]
-                ));
+            ui.add_sized(
+                [value_w, value_h],
+                egui::Label::new(RichText::new(axis.to_string()).weak()),
+            )
+            .on_hover_text(format!(
+                "the {axis} axis: body {}",
+                ["x", "y", "z"][axis.index()]
+            ));
         }
-        ui.end_row();
-        for (label, hint, v, speed) in rows {
-            ui.label(label).on_hover_text(hint);
+    });
+    for (label, hint, v, speed) in rows {
+        ui.label(label).on_hover_text(hint);
+        ui.horizontal(|ui| {
             for (x, axis) in v.iter_mut().zip(crate::physics::Axis::ALL) {
                 changed |= ui
-                    .add(egui::DragValue::new(x).speed(speed).range(0.0..=1.0e4))
+                    .add_sized(
+                        [value_w, value_h],
+                        egui::DragValue::new(x).speed(speed).range(0.0..=1.0e4),
+                    )
                     .on_hover_text(format!("{label}, {axis}: {hint}"))
                     .changed();
             }
-            ui.end_row();
-        }
-    });
+        });
+    }
     let mut one =
         |ui: &mut egui::Ui, label: &str, v: &mut f64, range: std::ops::RangeInclusive<f64>| {
             changed |= ui.add(egui::Slider::new(v, range).text(label)).changed();

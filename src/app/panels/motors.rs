@@ -34,10 +34,14 @@ pub fn motor_speeds_ui(
         let now: Vec<crate::physics::MotorOutput> = live.motor_outputs().to_vec();
         let reading = |ui: &mut egui::Ui, i: usize| {
             if let Some(o) = now.get(i) {
-                ui.label(
-                    RichText::new(format!("{:.0} rpm  {:.2} N", o.rpm, o.thrust_n))
-                        .monospace()
-                        .weak(),
+                // One piece: it goes under the slider whole when the row is full.
+                ui.add(
+                    egui::Label::new(
+                        RichText::new(format!("{:.0} rpm  {:.2} N", o.rpm, o.thrust_n))
+                            .monospace()
+                            .weak(),
+                    )
+                    .wrap_mode(egui::TextWrapMode::Extend),
                 )
                 .on_hover_text(format!(
                     "M{} now: {:.0} rpm, thrust {:.3} N; J {:.3} (advance ratio V/(nD)), \

@@ -32,7 +32,7 @@ impl SweepPanel {
             )
             .small(),
         );
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             for p in [Preset::VTail, Preset::Dihedral] {
                 if ui.button(format!("sweep {} 0..45°", p.label())).clicked() {
                     let tilts: Vec<f64> = (0..=45).map(f64::from).collect();
