@@ -161,6 +161,30 @@ impl WebHandle {
         result.map_err(|e| JsValue::from_str(&e.to_string()))
     }
 
+    /// Present mode: what this tab sends its followers, as JSON (a [`crate::app::present::PresentFrame`]).
+    #[wasm_bindgen(js_name = presentFrame)]
+    pub fn present_frame(&self) -> Result<String, JsValue> {
+        serde_json::to_string(&self.app()?.present_frame())
+            .map_err(|e| JsValue::from_str(&e.to_string()))
+    }
+
+    /// Present mode: shows another tab's frame; throws naming what is wrong.
+    #[wasm_bindgen]
+    pub fn follow(&self, json: &str) -> Result<(), JsValue> {
+        let frame: crate::app::present::PresentFrame = serde_json::from_str(json)
+            .map_err(|e| JsValue::from_str(&format!("present frame: {e}")))?;
+        let mut app = self.app()?;
+        let result = app.follow(frame);
+        app.request_repaint();
+        result.map_err(|e| JsValue::from_str(&e.to_string()))
+    }
+
+    /// Whether this tab follows another (present mode).
+    #[wasm_bindgen]
+    pub fn following(&self) -> Result<bool, JsValue> {
+        Ok(self.app()?.following())
+    }
+
     /// Where the last frame put the side panel, the 3D view and the plots, as JSON.
     #[wasm_bindgen]
     pub fn layout(&self) -> Result<String, JsValue> {

@@ -57,6 +57,33 @@ async function main() {
   window.addEventListener('hashchange', () => {
     try { if (!handle.hasPanicked()) handle.openFragment(window.location.hash); } catch (e) { /* shown by the app */ }
   });
+  // Present mode: a tab opened with `?follow` follows another tab of this
+  // browser (BroadcastChannel): the same configuration, flight, camera and
+  // lesson step. The presenting tab sends ten frames a second while a
+  // follower has said hello in the last 5 s.
+  const following = new URLSearchParams(window.location.search).has('follow');
+  window.tiltlab.following = () => call(() => handle.following());
+  if ('BroadcastChannel' in window) {
+    const channel = new BroadcastChannel('tiltlab-present');
+    if (following) {
+      channel.onmessage = (e) => {
+        if (e.data && e.data.kind === 'frame' && !handle.hasPanicked()) {
+          try { handle.follow(e.data.frame); } catch (err) { console.warn('present mode:', String(err)); }
+        }
+      };
+      const hello = () => channel.postMessage({ kind: 'hello' });
+      hello();
+      setInterval(hello, 2000);
+    } else {
+      let heard = -Infinity;
+      channel.onmessage = (e) => { if (e.data && e.data.kind === 'hello') heard = performance.now(); };
+      setInterval(() => {
+        if (performance.now() - heard < 5000 && !handle.hasPanicked()) {
+          try { channel.postMessage({ kind: 'frame', frame: handle.presentFrame() }); } catch (err) { /* shown by the app */ }
+        }
+      }, 100);
+    }
+  }
   window.tiltlab.startedMs = performance.now() - t0;
   status.style.display = 'none';
   // First frame: poll until the app reports a drawn frame.

@@ -57,13 +57,25 @@ impl Help {
     }
 
     /// The menu bar: View (UI scale) and Help.
-    /// The menu bar; `lessons_open` is set when "Lessons" is pressed.
-    pub fn menu_bar(&mut self, ui: &mut egui::Ui, lessons_open: &mut bool) {
+    /// The menu bar; `lessons_open` is set when "Lessons" is pressed,
+    /// `present` when View > Present is.
+    pub fn menu_bar(&mut self, ui: &mut egui::Ui, lessons_open: &mut bool, present: &mut bool) {
         // Menus stay open on a click (choose a scale, see it, choose again).
         let config = egui::containers::menu::MenuConfig::new()
             .close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
         egui::MenuBar::new().config(config).ui(ui, |ui| {
             ui.menu_button("View", |ui| {
+                if ui
+                    .button("Present: open a follower window")
+                    .on_hover_text(
+                        "a second window of this browser that follows this one (configuration, \
+                         flight, camera, lesson step): put it on the projector and drive from here",
+                    )
+                    .clicked()
+                {
+                    *present = true;
+                }
+                ui.separator();
                 ui.label("UI scale");
                 let now = ui.ctx().zoom_factor();
                 if ui.button("Reset to 100 %").clicked() {

@@ -14,6 +14,7 @@ mod open;
 mod panel_width;
 pub mod panels;
 pub mod platform;
+pub mod present;
 pub mod sections;
 pub mod share;
 pub mod style;
@@ -158,6 +159,8 @@ pub struct TiltlabApp {
     pub lessons: lessons::Lessons,
     /// The lessons' Markdown layout cache.
     markdown: egui_commonmark::CommonMarkCache,
+    /// This tab follows another (present mode): it does not fly on its own.
+    following: bool,
     /// To wake the app up after a change from outside (the embedding API).
     ctx: egui::Context,
 }
@@ -198,6 +201,7 @@ impl TiltlabApp {
             side_width: Default::default(),
             lessons: Default::default(),
             markdown: Default::default(),
+            following: false,
             ctx: cc.egui_ctx.clone(),
         };
         if options.restore {
@@ -261,40 +265,6 @@ impl TiltlabApp {
                     Ok(p) => self.picker = p,
                     Err(e) => self.live.notice = Some(e.to_string()),
                 },
-            }
-        }
-    }
-
-    /// Reads files dropped on the window (asynchronously on the web) and
-    /// opens them: a `.csv` as a flight log or bench table, else as a scenario.
-    fn take_dropped_files(&mut self, ctx: &egui::Context) {
-        for f in ctx.input(|i| i.raw.dropped_files.clone()) {
-            let name = f
-                .path()
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "dropped file".into());
-            platform::read_dropped(f, name, &self.dropped, ctx);
-        }
-        let ready: Vec<_> = self
-            .dropped
-            .lock()
-            .map(|mut v| std::mem::take(&mut *v))
-            .unwrap_or_default();
-        for (name, bytes) in ready {
-            match bytes.and_then(|b| {
-                String::from_utf8(b).map_err(|_| AppError::Platform("not UTF-8 text".into()))
-            }) {
-                Ok(text) if name.to_ascii_lowercase().ends_with(".csv") => {
-                    if let Err(e) = self.validation.open_csv(&name, &text) {
-                        self.live.notice = Some(e.to_string());
-                    }
-                }
-                Ok(text) if crate::studies::lessons::looks_like_lesson(&text) => {
-                    self.open_lesson_text(&name, &text)
-                }
-                Ok(text) => self.open_scenario_text(&name, &text),
-                Err(e) => self.live.notice = Some(format!("{name}: {e}")),
             }
         }
     }
@@ -375,7 +345,9 @@ impl eframe::App for TiltlabApp {
         self.shortcuts(ui.ctx());
         self.help.shortcut(ui.ctx());
         self.welcome_seen |= !self.help.open;
-        self.live.advance(wall_dt);
+        if !self.following {
+            self.live.advance(wall_dt);
+        }
         if let Some(cpu) = frame.info().cpu_usage {
             self.frame_history.push(cpu as f64 * 1e3);
         }
@@ -384,7 +356,16 @@ impl eframe::App for TiltlabApp {
         self.update_fragment();
 
         let window = ui.max_rect();
-        egui::Panel::top("menu").show(ui, |ui| self.help.menu_bar(ui, &mut self.lessons.list_open));
+        let mut present = false;
+        egui::Panel::top("menu").show(ui, |ui| {
+            self.help
+                .menu_bar(ui, &mut self.lessons.list_open, &mut present)
+        });
+        if present {
+            if let Err(e) = platform::open_follower() {
+                self.live.notice = Some(e.to_string());
+            }
+        }
         // Resizable by its edge, never wider than 45 % of the window (the 3D
         // view keeps the rest), and not growing as sections open: the scroll
         // area takes the panel's width and wraps or clips what is wider.
@@ -432,7 +413,10 @@ impl eframe::App for TiltlabApp {
                 &mut self.camera,
                 &self.scene,
                 self.has_renderer,
-            )
+            );
+            if self.following {
+                present::banner(ui.painter(), ui.max_rect());
+            }
         });
         let z = ui.ctx().zoom_factor();
         let css = |r: egui::Rect| [r.min.x * z, r.min.y * z, r.max.x * z, r.max.y * z];

@@ -1,5 +1,6 @@
 //! Opening configurations and keeping the page URL in step: share links
-//! (the configuration and its view), scenario files, the saved session.
+//! (the configuration and its view) and lesson links, scenario and lesson
+//! files, dropped files, the saved session.
 
 use super::error::AppError;
 use super::{config::LiveConfig, platform, share, Session, TiltlabApp};
@@ -191,5 +192,40 @@ impl TiltlabApp {
         }
         // As the browser holds it (it may re-encode what was written).
         self.seen_hash = platform::read_fragment();
+    }
+
+    /// Reads files dropped on the window (asynchronously on the web) and
+    /// opens them: a `.csv` as a flight log or bench table, a TOML with
+    /// `[[step]]` as a lesson, else as a scenario.
+    pub(super) fn take_dropped_files(&mut self, ctx: &egui::Context) {
+        for f in ctx.input(|i| i.raw.dropped_files.clone()) {
+            let name = f
+                .path()
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "dropped file".into());
+            platform::read_dropped(f, name, &self.dropped, ctx);
+        }
+        let ready: Vec<_> = self
+            .dropped
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default();
+        for (name, bytes) in ready {
+            match bytes.and_then(|b| {
+                String::from_utf8(b).map_err(|_| AppError::Platform("not UTF-8 text".into()))
+            }) {
+                Ok(text) if name.to_ascii_lowercase().ends_with(".csv") => {
+                    if let Err(e) = self.validation.open_csv(&name, &text) {
+                        self.live.notice = Some(e.to_string());
+                    }
+                }
+                Ok(text) if crate::studies::lessons::looks_like_lesson(&text) => {
+                    self.open_lesson_text(&name, &text)
+                }
+                Ok(text) => self.open_scenario_text(&name, &text),
+                Err(e) => self.live.notice = Some(format!("{name}: {e}")),
+            }
+        }
     }
 }

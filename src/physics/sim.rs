@@ -132,6 +132,14 @@ impl Simulator {
         }
     }
 
+    /// Sets the state, the step count (so the time) and the motor speeds: a
+    /// copy of another simulation of the same vehicle at that instant (the
+    /// app's present mode shows another tab's flight this way).
+    pub fn mirror(&mut self, state: State, step_index: u64, motor_rpm: &[f64]) {
+        self.reset(state, motor_rpm);
+        self.step_index = step_index;
+    }
+
     /// Replaces the state, keeping time and motor speeds (undoing a failed step).
     pub fn set_state(&mut self, state: State) {
         self.state = state;

@@ -14,6 +14,8 @@ mod live_sim;
 #[cfg(not(target_arch = "wasm32"))]
 mod panel_fit;
 #[cfg(not(target_arch = "wasm32"))]
+mod present;
+#[cfg(not(target_arch = "wasm32"))]
 mod render_scene;
 #[cfg(not(target_arch = "wasm32"))]
 mod shaders;

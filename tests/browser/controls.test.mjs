@@ -52,6 +52,7 @@ let server, browser, context, page, url;
 const pageErrors = [];
 const downloads = [];
 const choosers = [];
+const popups = [];
 
 before(async () => {
   ({ server, url } = await serveDist());
@@ -61,6 +62,9 @@ before(async () => {
   page = await context.newPage();
   page.on('download', (d) => { downloads.push(d.suggestedFilename()); });
   page.on('dialog', (d) => d.dismiss().catch(() => {}));
+  // View > Present opens a follower window: noted and closed (present.test.mjs
+  // checks that it follows; a second page would halve the frame rate here).
+  page.on('popup', (p) => { popups.push(p.url()); p.close().catch(() => {}); });
   // "Open a file…" opens the browser's file chooser: hand it the example
   // flight log, which the app then reads as a dropped one.
   page.on('filechooser', (fc) => {
@@ -114,12 +118,16 @@ async function controls(what = 'reading the controls') {
   return p.controls;
 }
 
+// The top of the side panel (below the menu bar), CSS px: read at the start.
+let panelTop = 0;
 const visible = (c) => {
   if (!c.rect) return false;
   const [x, y] = centre(c);
   // Clear of the bottom edge, where the side panel's sideways scroll bar lies
-  // over the last row (a press there would drag the bar, not the control).
-  return x > 2 && x < viewport.w - 2 && y > 6 && y < viewport.h - 18;
+  // over the last row (a press there would drag the bar, not the control),
+  // and, for a control of a section, of the menu bar the panel scrolls under.
+  const top = c.path.length ? panelTop + 6 : 6;
+  return x > 2 && x < viewport.w - 2 && y > top && y < viewport.h - 18;
 };
 
 // Scrolls (mouse wheel over the control's column) until the control's centre
@@ -164,6 +172,7 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   const s = await page.evaluate(() => window.tiltlab.getState());
   assert.equal(s.backend, EXPECTED_BACKEND, `TILTLAB_BACKEND=${BACKEND}`);
   const started = Date.now();
+  panelTop = (await page.evaluate(() => window.tiltlab.layout())).side_panel[1];
   // The first call switches the AccessKit tree on.
   await page.evaluate(() => window.tiltlab.controls());
   await frames(2, 'switching the control tree on');
@@ -401,7 +410,7 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   const summary = {
     backend: BACKEND, found: found.size, pressed: total, presses, skipped: Object.fromEntries(skipped),
     vanished_before_pressed: vanished, left_before_their_turn_same_control_pressed: equivalent, pressed_while_disabled: pressedDisabled, no_visible_effect: noEffect, toggle_refused_by_app: refused,
-    by_role: byRole, downloads, file_choosers: choosers, clipboard: clipboard.slice(0, 60), walk_s: +(ms / 1000).toFixed(1),
+    by_role: byRole, downloads, file_choosers: choosers, popups, clipboard: clipboard.slice(0, 60), walk_s: +(ms / 1000).toFixed(1),
   };
   console.log('controls', JSON.stringify(summary, null, 1));
   fs.mkdirSync(out, { recursive: true });
@@ -421,4 +430,6 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   assert.ok(downloads.length >= 2, `downloads: ${JSON.stringify(downloads)}; the app said ${JSON.stringify(said)}`);
   // Both "Open a file…" buttons opened the browser's chooser.
   assert.ok(choosers.length >= 2, `file choosers: ${JSON.stringify(choosers)}`);
+  // View > Present opened the follower window.
+  assert.ok(popups.some((u) => u.includes('?follow')), `popups: ${JSON.stringify(popups)}`);
 });

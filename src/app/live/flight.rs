@@ -223,6 +223,24 @@ impl Flight {
         self.sim.evaluate(&self.inputs);
     }
 
+    /// Shows another flight's instant (present mode): its state, time and
+    /// motor speeds, recorded in the history and the trail.
+    pub fn mirror(&mut self, state: State, step_index: u64, motor_rpm: &[f64]) {
+        if step_index < self.sim.step_index() {
+            // The other flight went back in time (a reset): start afresh.
+            self.history.clear();
+            self.trail.clear();
+        }
+        self.sim.mirror(state, step_index, motor_rpm);
+        self.inputs.rpm = motor_rpm.to_vec();
+        self.refresh();
+        self.record();
+        self.trail.push_back(state.position_nav_m);
+        while self.trail.len() > TRAIL_POINTS {
+            self.trail.pop_front();
+        }
+    }
+
     /// One physics step on the current inputs, then the history and trail.
     /// A step that diverges is undone and the flight stops with the reason.
     pub fn step(&mut self) -> Result<(), ModelError> {

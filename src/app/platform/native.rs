@@ -14,6 +14,13 @@ pub fn read_fragment() -> Option<String> {
     None
 }
 
+/// Present mode needs a browser (two tabs talk over a BroadcastChannel).
+pub fn open_follower() -> Result<(), AppError> {
+    Err(AppError::Platform(
+        "present mode runs in the browser: open the web app, then View > Present".into(),
+    ))
+}
+
 /// Natively there is no page URL to write.
 pub fn write_fragment(_fragment: &str) -> Result<(), AppError> {
     Ok(())

@@ -27,6 +27,28 @@ pub fn read_fragment() -> Option<String> {
     Some(h.strip_prefix('#').unwrap_or(&h).to_owned())
 }
 
+/// Present mode: opens this page again as a follower (`?follow`) in a new window.
+pub fn open_follower() -> Result<(), AppError> {
+    let w = web_sys::window().ok_or_else(|| AppError::Platform("no window".into()))?;
+    let loc = w.location();
+    let url = format!(
+        "{}{}?follow{}",
+        loc.origin().unwrap_or_default(),
+        loc.pathname().unwrap_or_default(),
+        loc.hash().unwrap_or_default()
+    );
+    match w.open_with_url_and_target(&url, "_blank") {
+        Ok(Some(_)) => Ok(()),
+        Ok(None) => Err(AppError::Platform(
+            "the browser blocked the new window; open this page with ?follow in another window"
+                .into(),
+        )),
+        Err(e) => Err(AppError::Platform(format!(
+            "could not open a window: {e:?}"
+        ))),
+    }
+}
+
 /// Sets the page URL's fragment without a new history entry.
 pub fn write_fragment(fragment: &str) -> Result<(), AppError> {
     let failed = |e: JsValue| AppError::Platform(format!("could not update the page URL: {e:?}"));
