@@ -34,14 +34,15 @@ cargo xtask web
 # The app and the control walker, once per wgpu backend: WebGL2 (Chromium's
 # default here) and WebGPU (SwiftShader Vulkan; flags in tests/browser/harness.mjs).
 # Every browser test on WebGL2; on WebGPU the ones whose outcome depends on
-# the backend: the rendering and embedding API (app), every control pressed
-# (controls) and the moment bars drawn (teach). The first-use and layout
-# tests drive the same egui code on either backend and take most of the
-# time in software rendering, so they run once.
+# the backend: the rendering and embedding API (app) and the 3D view's and
+# moment bars' pixels (teach). The control walker, first-use, lesson and
+# layout tests drive the same egui code on either backend and take most of
+# the time in software rendering (the walker alone about 10 minutes), so
+# they run once, which keeps CI under 45 minutes on 2 cores.
 stamp "browser tests (headless Chromium, webgl2: all)"
 TILTLAB_BACKEND=webgl2 node --test --test-concurrency=1 --test-reporter=spec tests/browser/
-stamp "browser tests (headless Chromium, webgpu: rendering, controls, teach)"
+stamp "browser tests (headless Chromium, webgpu: rendering, teach)"
 TILTLAB_BACKEND=webgpu node --test --test-concurrency=1 --test-reporter=spec \
-  tests/browser/app.test.mjs tests/browser/controls.test.mjs tests/browser/teach.test.mjs
+  tests/browser/app.test.mjs tests/browser/teach.test.mjs
 
 stamp "all tests passed"
