@@ -120,17 +120,26 @@ test(`the side panel's width comes back after a large UI scale (${BACKEND})`, as
   await openApp(page, url, errors);
   const before = width((await page.evaluate(() => window.tiltlab.layout())).side_panel);
   assert.ok(before > 280, `the side panel starts ${before} CSS px wide`);
+  // The new scale's first frames lay out fonts afresh (slow in software
+  // rendering): wait for the layout to report it.
+  const scaled = async (z) => {
+    let l;
+    for (let i = 0; i < 100; i++) {
+      l = await page.evaluate(() => window.tiltlab.layout());
+      if (Math.abs(l.ui_scale - z) < 1e-6) break;
+      await sleep(100);
+    }
+    assert.ok(Math.abs(l.ui_scale - z) < 1e-6, `ui scale ${l.ui_scale}, not ${z}`);
+    await sleep(300);
+    return page.evaluate(() => window.tiltlab.layout());
+  };
   await clickControl(page, 'View');
   await clickControl(page, '200 %');
-  await sleep(300);
-  const big = await page.evaluate(() => window.tiltlab.layout());
-  assert.ok(Math.abs(big.ui_scale - 2) < 1e-6, `ui scale ${big.ui_scale}`);
+  const big = await scaled(2);
   check(big, 'UI scale 200 %');
   await clickControl(page, 'Reset to 100 %');
   await page.keyboard.press('Escape');
-  await sleep(300);
-  const l = await page.evaluate(() => window.tiltlab.layout());
-  assert.ok(Math.abs(l.ui_scale - 1) < 1e-6, `ui scale ${l.ui_scale}`);
+  const l = await scaled(1);
   assert.ok(Math.abs(width(l.side_panel) - before) <= 1, `the side panel is ${width(l.side_panel)} CSS px wide after 200 % and back, was ${before}`);
   assert.deepEqual(errors, []);
   await context.close();
