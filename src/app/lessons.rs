@@ -352,14 +352,7 @@ fn apply_step(s: &Step, live: &mut LiveSim, sections: &mut Sections) -> Result<(
         live.back_to_trim();
     }
     live.result = None;
-    live.ghosts.clear();
-    for p in &s.compare {
-        live.add_ghost(
-            p.label(),
-            Some(*p),
-            p.vehicle(&crate::formats::propeller_csv::apc_9x45mr()),
-        )?;
-    }
+    live.compare_presets(&s.compare)?;
     if let Some(mode) = s.flight_mode {
         live.set_stabilised(mode == FlightMode::Stabilised)?;
     }

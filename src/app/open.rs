@@ -49,17 +49,9 @@ impl TiltlabApp {
     /// A share link's view: flight mode, compared presets, camera, open sections.
     fn apply_view(&mut self, v: share::ShareView) {
         let live = &mut self.live;
-        let result = (|| {
-            live.ghosts.clear();
-            for p in &v.compare {
-                live.add_ghost(
-                    p.label(),
-                    Some(*p),
-                    p.vehicle(&crate::formats::propeller_csv::apc_9x45mr()),
-                )?;
-            }
-            live.set_stabilised(v.stabilised)
-        })();
+        let result = live
+            .compare_presets(&v.compare)
+            .and_then(|()| live.set_stabilised(v.stabilised));
         if let Err(e) = result {
             self.live.notice = Some(format!("share link: {e}"));
         }

@@ -1,4 +1,5 @@
-//! Small pieces shared by the CSV readers and writers.
+//! Small pieces shared by the readers and writers: CSV lines and headers,
+//! and TOML read with the key path of any error.
 
 use crate::formats::FormatError;
 
@@ -73,4 +74,25 @@ pub(crate) fn short(s: &str) -> String {
 /// `text` as CSV comment lines (`# ...`), one per line, for the top of a file.
 pub fn comment_block(text: &str) -> String {
     text.lines().map(|l| format!("# {l}\n")).collect()
+}
+
+/// Text on one line (a TOML error's message spans several).
+pub fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Reads TOML into `T`, an error naming its key path (`step[1].predict.answer`),
+/// or `root` when it is about the document as a whole.
+pub fn from_toml<T: serde::de::DeserializeOwned>(text: &str, root: &str) -> Result<T, FormatError> {
+    let de = toml::Deserializer::parse(text)
+        .map_err(|e| FormatError::key("toml", one_line(&e.to_string())))?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let field = if path == "." || path.is_empty() {
+            root.to_owned()
+        } else {
+            path
+        };
+        FormatError::key(field, one_line(&e.into_inner().to_string()))
+    })
 }

@@ -328,17 +328,7 @@ pub fn fill(text: &str, value: impl Fn(&Placeholder) -> Option<f64>) -> String {
 impl Lesson {
     /// Parses a lesson's TOML; errors name the key path (`step[1].predict.answer`).
     pub fn from_toml(text: &str) -> Result<Self, FormatError> {
-        let de = toml::Deserializer::parse(text)
-            .map_err(|e| FormatError::key("toml", one_line(&e.to_string())))?;
-        let lesson: Self = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let field = if path == "." || path.is_empty() {
-                "lesson".to_owned()
-            } else {
-                path
-            };
-            FormatError::key(field, one_line(&e.into_inner().to_string()))
-        })?;
+        let lesson: Self = crate::formats::text::from_toml(text, "lesson")?;
         lesson.check_form()?;
         Ok(lesson)
     }
@@ -470,8 +460,4 @@ pub fn shipped() -> Vec<Result<Lesson, FormatError>> {
         .iter()
         .map(|(file, text)| Lesson::from_toml(text).map_err(|e| e.in_file(*file)))
         .collect()
-}
-
-fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
 }

@@ -299,6 +299,17 @@ impl LiveSim {
         Ok(())
     }
 
+    /// Flies these presets beside the vehicle (replacing any compared ones),
+    /// each on the paper's propeller table.
+    pub fn compare_presets(&mut self, presets: &[Preset]) -> Result<(), AppError> {
+        self.ghosts.clear();
+        let prop = crate::formats::propeller_csv::apc_9x45mr();
+        for p in presets {
+            self.add_ghost(p.label(), Some(*p), p.vehicle(&prop))?;
+        }
+        Ok(())
+    }
+
     /// Flies `vehicle` beside the main configuration (at most [`MAX_GHOSTS`]).
     pub fn add_ghost(
         &mut self,

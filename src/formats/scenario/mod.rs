@@ -185,17 +185,7 @@ pub struct DisturbanceFile {
 impl ScenarioFile {
     /// Parses TOML text, naming the key path of any error.
     pub fn from_toml(text: &str) -> Result<Self, FormatError> {
-        let de = toml::Deserializer::parse(text)
-            .map_err(|e| FormatError::key("toml", one_line(&e.to_string())))?;
-        serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let field = if path == "." || path.is_empty() {
-                "scenario".to_owned()
-            } else {
-                path
-            };
-            FormatError::key(field, one_line(&e.into_inner().to_string()))
-        })
+        crate::formats::text::from_toml(text, "scenario")
     }
 
     /// Writes TOML that [`ScenarioFile::from_toml`] reads back.
@@ -203,10 +193,6 @@ impl ScenarioFile {
         // Serialising plain structs of numbers and strings cannot fail.
         toml::to_string(self).unwrap_or_else(|e| format!("# could not write TOML: {e}\n"))
     }
-}
-
-fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// Reads and checks a scenario file; errors name the file and the key.
