@@ -308,6 +308,11 @@ pub struct ConfigPatch {
     pub compare: Option<Vec<Preset>>,
     /// Options beyond the paper (replaces them all).
     pub options: Option<OptionsConfig>,
+    /// The input sequences (replaces the list), with the scenario file's
+    /// tables and keys: `{"doublets": [{"axis": "yaw", "start_s": 0.5, ...}]}`.
+    pub sequences: Option<crate::formats::scenario::SequenceTables>,
+    /// `true`: fly the input sequences (after the rest of the patch).
+    pub fly_sequences: Option<bool>,
     /// `true`: back to rest at the origin (after the rest of the patch).
     pub reset: Option<bool>,
 }
@@ -399,26 +404,7 @@ impl LiveConfig {
     /// (four motors on the paper's layout, any tilts, spins and speeds).
     pub fn from_scenario(sc: &crate::physics::run::Scenario) -> Result<LiveConfig, AppError> {
         let v = &sc.vehicle;
-        if v.motors.len() != MOTOR_LAYOUT.len() {
-            return Err(AppError::field(
-                "motors",
-                format!(
-                    "the app flies {} motors on the paper's layout, this one has {}",
-                    MOTOR_LAYOUT.len(),
-                    v.motors.len()
-                ),
-            ));
-        }
-        let arm = v.motors[0].position_body_m.x.abs();
-        for (i, (m, (p, _))) in v.motors.iter().zip(MOTOR_LAYOUT.iter()).enumerate() {
-            let want = glam::DVec3::new(p[0] * arm, p[1] * arm, 0.0);
-            if (m.position_body_m - want).length() > 1e-9 {
-                return Err(AppError::field(
-                    format!("motors[{i}].position_m"),
-                    format!("the app needs the paper's square layout (arm {arm} m)"),
-                ));
-            }
-        }
+        let arm = crate::physics::presets::paper_layout_arm_m(v)?;
         let mut config = LiveConfig::preset(Preset::Normal);
         config.mass_kg = v.mass_kg;
         config.inertia_kg_m2 = v.inertia_kg_m2.to_array();

@@ -36,7 +36,7 @@ pub enum Phase {
     /// Reading, answering; the action has not run.
     #[default]
     Ready,
-    /// The action's manoeuvre is flying.
+    /// The action's manoeuvre (or input sequences) is flying.
     Running,
     /// The reveal is shown.
     Revealed,
@@ -90,11 +90,12 @@ pub struct LessonState {
     pub titles: Vec<String>,
 }
 
-/// The value of placeholder `p` from a finished manoeuvre's result and the
-/// vehicle's cost of tilt.
+/// The value of placeholder `p` from a finished manoeuvre's result, the
+/// peak rates of the input sequences just flown and the vehicle's cost of tilt.
 pub fn value(
     p: &Placeholder,
     result: Option<&ManoeuvreResult>,
+    sequence_peaks_rad_s: Option<[f64; 3]>,
     cost: Option<&TiltCost>,
 ) -> Option<f64> {
     let preset_peak = |r: &ManoeuvreResult| {
@@ -110,6 +111,9 @@ pub fn value(
         "peak_gyroscopic_n_m" => result.map(|r| r.peak_gyroscopic_n_m),
         "preset_peak_rad_s" => result.and_then(preset_peak),
         "ratio_to_preset" => result.and_then(|r| preset_peak(r).map(|n| r.peak_rate_rad_s / n)),
+        "sequence_peak_roll_rate_rad_s" => sequence_peaks_rad_s.map(|w| w[0]),
+        "sequence_peak_pitch_rate_rad_s" => sequence_peaks_rad_s.map(|w| w[1]),
+        "sequence_peak_yaw_rate_rad_s" => sequence_peaks_rad_s.map(|w| w[2]),
         "lift_lost_n" => cost.map(|c| c.lift_lost_n),
         "hover_power_w" => cost.map(|c| c.hover_power_w),
         "untilted_hover_power_w" => cost.map(|c| c.untilted_hover_power_w),
@@ -272,6 +276,28 @@ impl Lessons {
         if let Some(ts) = action.time_scale {
             live.time_scale = ts;
         }
+        if let Some(t) = &action.sequences {
+            let listed = t
+                .to_sequences(
+                    "action.sequences",
+                    live.vehicle().motors.len(),
+                    crate::app::live::DT_S,
+                )
+                .map_err(AppError::from)
+                .and_then(|list| live.set_sequences(list));
+            match listed {
+                Ok(()) => {
+                    live.fly_sequences();
+                    self.phase = if live.sequence_play().is_some() {
+                        Phase::Running
+                    } else {
+                        Phase::Ready
+                    };
+                }
+                Err(e) => live.notice = Some(format!("this step's sequences: {e}")),
+            }
+            return;
+        }
         match action.manoeuvre {
             Some(m) => {
                 live.result = None;
@@ -289,7 +315,12 @@ impl Lessons {
 
     /// Each frame: a running step reveals once its manoeuvre has its result.
     pub fn after_frame(&mut self, live: &LiveSim) {
-        if self.phase == Phase::Running && live.result.is_some() {
+        let sequences_done = live.sequence_play().is_none()
+            && self
+                .current()
+                .and_then(|(_, _, s)| s.action.as_ref())
+                .is_some_and(|a| a.sequences.is_some());
+        if self.phase == Phase::Running && (live.result.is_some() || sequences_done) {
             self.reveal(live);
         }
     }
@@ -305,7 +336,13 @@ impl Lessons {
             .unwrap_or_default()
             .iter()
             .filter_map(|p| {
-                value(p, live.result.as_ref(), cost.as_ref()).map(|v| (p.key.clone(), v))
+                value(
+                    p,
+                    live.result.as_ref(),
+                    live.sequence_peaks_rad_s,
+                    cost.as_ref(),
+                )
+                .map(|v| (p.key.clone(), v))
             })
             .collect();
         self.phase = Phase::Revealed;
@@ -340,8 +377,8 @@ impl Lessons {
     }
 }
 
-/// What entering a step sets: a preset from its trim, the flight mode, the
-/// compared presets, the sections open and locked.
+/// What entering a step sets: a preset (or a scenario's vehicle) from its
+/// trim, the flight mode, the compared presets, the sections open and locked.
 fn apply_step(s: &Step, live: &mut LiveSim, sections: &mut Sections) -> Result<(), AppError> {
     // A manoeuvre held from the step before gives back what it changed first.
     if live.manoeuvre().is_some() {
@@ -350,6 +387,15 @@ fn apply_step(s: &Step, live: &mut LiveSim, sections: &mut Sections) -> Result<(
     if let Some(p) = s.preset {
         live.set_config(LiveConfig::preset(p))?;
         live.back_to_trim();
+    }
+    if let Some(text) = &s.scenario {
+        let sc = crate::studies::lessons::step_scenario(text)
+            .map_err(|e| AppError::from(e).context("the step's scenario"))?;
+        live.set_config(LiveConfig::from_scenario(&sc)?)?;
+        live.back_to_trim();
+        if !sc.run.sequences.is_empty() {
+            live.set_sequences(sc.run.sequences.clone())?;
+        }
     }
     live.result = None;
     live.compare_presets(&s.compare)?;

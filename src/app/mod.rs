@@ -33,6 +33,7 @@ use frame_history::{FrameHistory, FrameStats};
 use live::LiveSim;
 use panels::flight::FlightPanel;
 use panels::px4::Px4Panel;
+use panels::sequences::SequencesPanel;
 use panels::sweep::SweepPanel;
 use panels::validation::ValidationPanel;
 use view::camera::OrbitCamera;
@@ -82,6 +83,9 @@ struct Session {
     /// Each lesson's step reached, the answers and the lessons finished.
     #[serde(default)]
     lessons: lessons::Progress,
+    /// The input sequences listed (the scenario file's tables).
+    #[serde(default)]
+    sequences: crate::formats::scenario::SequenceTables,
 }
 
 /// Where the last frame put the parts of the window, in CSS pixels of the
@@ -137,6 +141,8 @@ pub struct TiltlabApp {
     pub flight: FlightPanel,
     /// The tilt sweep.
     pub sweep: SweepPanel,
+    /// The input sequences' editor.
+    pub sequences: SequencesPanel,
     /// PX4 export and import.
     pub px4: Px4Panel,
     /// The validation replay's inputs and result.
@@ -190,6 +196,7 @@ impl TiltlabApp {
             dropped: Default::default(),
             flight: FlightPanel::default(),
             sweep: SweepPanel::default(),
+            sequences: SequencesPanel::default(),
             px4: Px4Panel::default(),
             validation: ValidationPanel::default(),
             picker: None,
@@ -314,6 +321,9 @@ impl TiltlabApp {
         });
         s.show(ui, "Mixer (moment to motor speeds)", false, |ui| {
             panels::mixer::mixer_ui(ui, &mut self.live)
+        });
+        s.show(ui, "Input sequences", false, |ui| {
+            self.sequences.ui(ui, &mut self.live)
         });
         s.show(ui, "Compare configurations", false, |ui| {
             compare::compare_ui(ui, &mut self.live, &mut self.scene)
@@ -461,6 +471,9 @@ impl eframe::App for TiltlabApp {
             ui_scale: Some(self.ctx.zoom_factor()),
             welcome_seen: self.welcome_seen,
             lessons: self.lessons.progress.clone(),
+            sequences: crate::formats::scenario::SequenceTables::from_sequences(
+                &self.live.sequences,
+            ),
         };
         eframe::set_value(storage, STORAGE_KEY, &session);
     }

@@ -32,7 +32,28 @@ impl TiltlabApp {
                 return;
             }
         };
-        let opened = match LiveConfig::from_fragment(fragment) {
+        let config = LiveConfig::from_fragment(fragment);
+        // The link's sequences are checked against the vehicle they will fly on, before anything opens.
+        if let (Ok(config), Some(v)) = (&config, &view) {
+            let motors = match config {
+                Some(c) => c
+                    .to_vehicle()
+                    .map(|v| v.motors.len())
+                    .map_err(AppError::from),
+                None => Ok(self.live.vehicle().motors.len()),
+            };
+            let checked = motors.and_then(|n| -> Result<(), AppError> {
+                let list = v
+                    .sequences
+                    .to_sequences("view.sequences", n, crate::app::live::DT_S)?;
+                crate::app::live::check_sequences(&list, n)
+            });
+            if let Err(e) = checked {
+                self.live.notice = Some(format!("share link: {}", refused(e)));
+                return;
+            }
+        }
+        let opened = match config {
             Ok(Some(config)) if config == self.live.config => true,
             Ok(Some(config)) => self.open_config("share link", Ok(config)),
             Ok(None) => true,
@@ -46,12 +67,23 @@ impl TiltlabApp {
         }
     }
 
-    /// A share link's view: flight mode, compared presets, camera, open sections.
+    /// A share link's view: flight mode, compared presets, camera, open
+    /// sections, input sequences (a link with none keeps the list).
     fn apply_view(&mut self, v: share::ShareView) {
         let live = &mut self.live;
+        let motors = live.vehicle().motors.len();
         let result = live
             .compare_presets(&v.compare)
-            .and_then(|()| live.set_stabilised(v.stabilised));
+            .and_then(|()| live.set_stabilised(v.stabilised))
+            .and_then(|()| {
+                if v.sequences.is_empty() {
+                    return Ok(());
+                }
+                let list =
+                    v.sequences
+                        .to_sequences("view.sequences", motors, crate::app::live::DT_S)?;
+                live.set_sequences(list)
+            });
         if let Err(e) = result {
             self.live.notice = Some(format!("share link: {e}"));
         }
@@ -68,6 +100,9 @@ impl TiltlabApp {
             compare: self.live.ghosts.iter().filter_map(|g| g.preset).collect(),
             camera: Some(self.camera),
             open_panels: self.sections.open_now(),
+            sequences: crate::formats::scenario::SequenceTables::from_sequences(
+                &self.live.sequences,
+            ),
         }
     }
 
@@ -105,9 +140,18 @@ impl TiltlabApp {
     }
 
     /// Opens a scenario (from a file, a paste or a PX4 import) as the configuration.
+    /// Its input sequences, when it has any, replace the list.
     pub fn open_scenario(&mut self, source: &str, scenario: Result<Scenario, AppError>) {
+        let sequences = scenario
+            .as_ref()
+            .map(|sc| sc.run.sequences.clone())
+            .unwrap_or_default();
         let config = scenario.and_then(|sc| LiveConfig::from_scenario(&sc));
-        self.open_config(source, config);
+        if self.open_config(source, config) && !sequences.is_empty() {
+            if let Err(e) = self.live.set_sequences(sequences) {
+                self.live.notice = Some(format!("{source}: {e}; kept the list of sequences"));
+            }
+        }
     }
 
     /// The one way a configuration is replaced (share link, scenario file,
@@ -142,6 +186,16 @@ impl TiltlabApp {
             Ok(()) => {
                 self.camera = s.camera;
                 self.scene = s.scene;
+                let motors = self.live.vehicle().motors.len();
+                let listed = s
+                    .sequences
+                    .to_sequences("sequences", motors, crate::app::live::DT_S)
+                    .map_err(AppError::from)
+                    .and_then(|list| self.live.set_sequences(list));
+                if let Err(e) = listed {
+                    self.live.notice =
+                        Some(format!("the saved input sequences were refused ({e})"));
+                }
             }
             Err(e) => {
                 self.live.notice = Some(format!(

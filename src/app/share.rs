@@ -23,6 +23,9 @@ pub struct ShareView {
     pub camera: Option<OrbitCamera>,
     /// The side panel's open sections, by their headers.
     pub open_panels: Vec<String>,
+    /// The input sequences, with the scenario file's tables and keys.
+    #[serde(skip_serializing_if = "crate::formats::scenario::SequenceTables::is_empty")]
+    pub sequences: crate::formats::scenario::SequenceTables,
 }
 
 impl ShareView {

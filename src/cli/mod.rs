@@ -117,6 +117,11 @@ enum Command {
         #[command(subcommand)]
         command: Px4Command,
     },
+    /// ArduPilot scripted custom frame (a Lua script of the motor mix).
+    Ardupilot {
+        #[command(subcommand)]
+        command: ArdupilotCommand,
+    },
     /// Trim, rank, authority, ACAI (Du et al. 2015), hover power and thrust-to-weight of a scenario's vehicle.
     Analyse(analyse::Args),
     /// Propeller data tools.
@@ -137,6 +142,12 @@ enum Px4Command {
     Export { scenario: PathBuf },
     /// Read PX4 parameters and print a scenario TOML (Table 1 mass and inertia, APC table, trim).
     Import { params: PathBuf },
+}
+
+#[derive(Subcommand, Debug)]
+enum ArdupilotCommand {
+    /// Print the Lua script of a scenario's motor mix (FRAME_CLASS 15, or 16 for rank-6 vehicles).
+    Export { scenario: PathBuf },
 }
 
 #[derive(Subcommand, Debug)]
@@ -307,6 +318,29 @@ pub fn run(cli: Cli) -> Result<(), String> {
             let text = tiltlab::formats::px4::export_params(
                 &rotors,
                 &format!("from {} (KM at the run's base speeds)", scenario.display()),
+            );
+            outln!("{}", text.trim_end());
+            Ok(())
+        }
+        Command::Ardupilot {
+            command: ArdupilotCommand::Export { scenario },
+        } => {
+            let sc = tiltlab::formats::scenario::load(&scenario).map_err(|e| e.to_string())?;
+            // The drag-torque ratios are taken at the run's base speeds.
+            let rpm = sc.base_rpm().map_err(|e| {
+                format!(
+                    "{}: the yaw factors need the motor speeds: {e}; give run.base_rpm explicitly",
+                    scenario.display()
+                )
+            })?;
+            let frame = tiltlab::formats::ardupilot::frame(&sc.vehicle, &rpm)
+                .map_err(|e| format!("{}: {e}", scenario.display()))?;
+            let text = frame.to_lua(
+                &sc.name,
+                &format!(
+                    "from {} (drag torque at the run's base speeds)",
+                    scenario.display()
+                ),
             );
             outln!("{}", text.trim_end());
             Ok(())

@@ -4,6 +4,7 @@
 //! Depends on the physics core only. Every error is a [`FormatError`] that
 //! names the file, line, column and key path it is about, where it knows them.
 
+pub mod ardupilot;
 pub mod bench_csv;
 pub mod error;
 pub mod flight_log;

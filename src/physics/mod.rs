@@ -21,6 +21,7 @@ pub mod names;
 pub mod presets;
 pub mod propeller;
 pub mod run;
+pub mod sequences;
 pub mod sim;
 pub mod trim;
 pub mod vehicle;

@@ -2,6 +2,7 @@
 
 use glam::DVec3;
 
+use crate::physics::error::ModelError;
 use crate::physics::names::{named_impls, Named};
 use crate::physics::propeller::Propeller;
 use crate::physics::vehicle::{Motor, Options, Spin, Vehicle};
@@ -117,6 +118,33 @@ impl Preset {
             options: Options::default(),
         }
     }
+}
+
+/// The arm length of a vehicle whose motors sit on the paper's square
+/// layout ([`MOTOR_LAYOUT`], in its order), or why they do not: the app's
+/// configuration holds only that layout. Errors name the field.
+pub fn paper_layout_arm_m(vehicle: &Vehicle) -> Result<f64, ModelError> {
+    if vehicle.motors.len() != MOTOR_LAYOUT.len() {
+        return Err(ModelError::invalid(
+            "motors",
+            format!(
+                "the app flies {} motors on the paper's layout, this one has {}",
+                MOTOR_LAYOUT.len(),
+                vehicle.motors.len()
+            ),
+        ));
+    }
+    let arm = vehicle.motors[0].position_body_m.x.abs();
+    for (i, (m, (p, _))) in vehicle.motors.iter().zip(MOTOR_LAYOUT.iter()).enumerate() {
+        let want = DVec3::new(p[0] * arm, p[1] * arm, 0.0);
+        if (m.position_body_m - want).length() > 1e-9 {
+            return Err(ModelError::invalid(
+                format!("motors[{i}].position_m"),
+                format!("the app needs the paper's square layout (arm {arm} m)"),
+            ));
+        }
+    }
+    Ok(arm)
 }
 
 /// Paper motor order: (unit position (x, y) in arms, spin). M1 front-right,

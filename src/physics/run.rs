@@ -7,6 +7,7 @@ use glam::DVec3;
 use crate::physics::control::{Controller, Gains, Setpoint};
 use crate::physics::dynamics::State;
 use crate::physics::error::ModelError;
+use crate::physics::sequences::{Sequence, SequenceDrive};
 use crate::physics::sim::{Inputs, Simulator, StepRecord};
 use crate::physics::trim::trim;
 use crate::physics::vehicle::{Environment, Vehicle};
@@ -60,6 +61,8 @@ pub struct RunSpec {
     pub steps: Vec<Pulse<Vec<f64>>>,
     pub disturbances: Vec<Pulse<Disturbance>>,
     pub setpoints: Vec<Pulse<Setpoint>>,
+    /// Steps, doublets and chirps on one motor or one axis ([`crate::physics::sequences`]).
+    pub sequences: Vec<Sequence>,
 }
 
 impl RunSpec {
@@ -72,6 +75,45 @@ impl RunSpec {
             steps: vec![],
             disturbances: vec![],
             setpoints: vec![],
+            sequences: vec![],
+        }
+    }
+
+    /// Checks the input sequences for a vehicle of `motors` motors, naming
+    /// `run.sequences[i]` and the key.
+    pub fn validate_sequences(&self, motors: usize) -> Result<(), ModelError> {
+        for (i, s) in self.sequences.iter().enumerate() {
+            s.validate(&format!("run.sequences[{i}]"), motors, self.dt_s)?;
+        }
+        Ok(())
+    }
+
+    /// The drive that turns the sequences into speeds about `base_rpm`
+    /// (None when the run has none).
+    pub fn sequence_drive(
+        &self,
+        vehicle: &Vehicle,
+        env: &Environment,
+        base_rpm: &[f64],
+    ) -> Result<Option<SequenceDrive>, ModelError> {
+        if self.sequences.is_empty() {
+            return Ok(None);
+        }
+        self.validate_sequences(vehicle.motors.len())?;
+        SequenceDrive::new(vehicle, env, base_rpm, &self.sequences, "run.sequences").map(Some)
+    }
+
+    /// [`RunSpec::inputs_at`] and then the sequences through `drive`.
+    pub fn inputs_with_sequences_at(
+        &self,
+        k: u64,
+        base_rpm: &[f64],
+        drive: Option<&SequenceDrive>,
+        inputs: &mut Inputs,
+    ) {
+        self.inputs_at(k, base_rpm, inputs);
+        if let Some(d) = drive {
+            d.apply(&self.sequences, k, self.dt_s, &mut inputs.rpm);
         }
     }
 
@@ -170,6 +212,10 @@ impl Scenario {
     ) -> Result<RunOutcome, E> {
         let every = every.max(1);
         let base = self.base_rpm()?;
+        let drive = self
+            .run
+            .sequence_drive(&self.vehicle, &self.environment, &base)?;
+        let drive = drive.as_ref();
         let mut sim = Simulator::new(self.vehicle.clone(), self.environment, self.run.dt_s)?;
         let mut controller = match &self.controller {
             Some(g) => Some(Controller::new(
@@ -194,10 +240,13 @@ impl Scenario {
         let mut stopped = None;
         for k in 0..=n_steps {
             match &mut controller {
-                None => self.run.inputs_at(k, &base, &mut inputs),
+                None => self
+                    .run
+                    .inputs_with_sequences_at(k, &base, drive, &mut inputs),
                 Some(c) => {
                     let rpm = c.update(sim.state(), &self.run.setpoint_at(k), self.run.dt_s);
-                    self.run.inputs_at(k, rpm, &mut inputs);
+                    self.run
+                        .inputs_with_sequences_at(k, rpm, drive, &mut inputs);
                 }
             }
             let before = *sim.state();

@@ -167,6 +167,7 @@ pub fn scenario(preset: Preset, experiment: Experiment, propeller: &Propeller) -
             steps,
             disturbances,
             setpoints: vec![],
+            sequences: vec![],
         },
     }
 }

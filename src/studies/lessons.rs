@@ -1,7 +1,7 @@
 //! Guided lessons (`assets/lessons/*.toml`): a title, then steps. A step has
 //! text (Markdown), a configuration (a preset, flight mode, compared presets),
 //! which side-panel sections are open and which are locked, an optional
-//! action (one of the paper's manoeuvres, a camera view, a time scale), an
+//! action (one of the paper's manoeuvres or input sequences, a camera view, a time scale), an
 //! optional prediction asked before the action runs, and a reveal whose
 //! numbers come from the run just flown through placeholders such as
 //! `{peak_rate_rad_s}` or `{ratio_to_preset:normal}`, never typed in.
@@ -18,9 +18,10 @@ use crate::physics::presets::Preset;
 use crate::physics::trim::trim;
 use crate::physics::Environment;
 use crate::studies::experiments::Experiment;
+pub use crate::studies::quantities::{Quantity, QUANTITIES};
 
 /// The side panel's sections, by the names a lesson (and a share link) opens.
-pub const SECTION_NAMES: [&str; 13] = [
+pub const SECTION_NAMES: [&str; 14] = [
     "Flight mode",
     "Manoeuvres (paper, from trim)",
     "Motor speeds",
@@ -29,6 +30,7 @@ pub const SECTION_NAMES: [&str; 13] = [
     "Control effectiveness",
     "Why it turns (moment parts)",
     "Mixer (moment to motor speeds)",
+    "Input sequences",
     "Compare configurations",
     "Tilt sweep",
     "Validation replay (flight log)",
@@ -111,6 +113,10 @@ pub struct Step {
     /// The configuration to fly (from its own trim); none keeps the current one.
     #[serde(default)]
     pub preset: Option<Preset>,
+    /// Or a scenario's vehicle, options and input sequences: a scenario file's
+    /// text (README, "Scenario files"), flown from its trim.
+    #[serde(default)]
+    pub scenario: Option<String>,
     #[serde(default)]
     pub flight_mode: Option<FlightMode>,
     /// Presets flown beside it as ghosts (none: the ghosts are removed).
@@ -144,6 +150,10 @@ pub struct Action {
     /// Simulated seconds per wall second (0.05 to 4).
     #[serde(default)]
     pub time_scale: Option<f64>,
+    /// Input sequences flown from trim (the scenario file's tables:
+    /// `[step.action.sequences]` with `doublets = [{axis = "yaw", ...}]`).
+    #[serde(default)]
+    pub sequences: Option<crate::formats::scenario::SequenceTables>,
 }
 
 /// A question asked before the action runs.
@@ -154,104 +164,6 @@ pub struct Predict {
     pub choices: Vec<String>,
     /// The choice the model gives (0-based).
     pub answer: usize,
-}
-
-/// A quantity a reveal can name: `{name}` or `{name:preset}`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Quantity {
-    pub name: &'static str,
-    /// Whether it takes a preset argument.
-    pub takes_preset: bool,
-    /// Whether the step must fly a manoeuvre for it.
-    pub needs_manoeuvre: bool,
-    /// Decimals shown.
-    pub decimals: usize,
-    pub meaning: &'static str,
-}
-
-/// Every quantity a reveal can name.
-pub const QUANTITIES: [Quantity; 11] = [
-    q(
-        "peak_rate_rad_s",
-        false,
-        true,
-        3,
-        "the manoeuvre's peak rate about its axis, rad/s",
-    ),
-    q("peak_rate_deg_s", false, true, 1, "the same in deg/s"),
-    q(
-        "peak_cross_rate_rad_s",
-        false,
-        true,
-        3,
-        "the peak rate about the other two axes within 0.5 s of the input, rad/s",
-    ),
-    q(
-        "peak_gyroscopic_n_m",
-        false,
-        true,
-        4,
-        "the peak gyroscopic moment of all rotors within 0.5 s of the input, N m",
-    ),
-    q(
-        "preset_peak_rad_s",
-        true,
-        true,
-        3,
-        "the same manoeuvre's peak on a preset, from its own trim, rad/s",
-    ),
-    q(
-        "ratio_to_preset",
-        true,
-        true,
-        2,
-        "the peak over a preset's peak",
-    ),
-    q(
-        "lift_lost_n",
-        false,
-        false,
-        3,
-        "thrust that does not lift at hover, N",
-    ),
-    q("hover_power_w", false, false, 1, "shaft power at hover, W"),
-    q(
-        "untilted_hover_power_w",
-        false,
-        false,
-        1,
-        "the same vehicle untilted, W",
-    ),
-    q(
-        "extra_power_w",
-        false,
-        false,
-        1,
-        "hover power the tilt costs, W",
-    ),
-    q(
-        "extra_power_pct",
-        false,
-        false,
-        1,
-        "the same in % of the untilted",
-    ),
-];
-
-const fn q(
-    name: &'static str,
-    takes_preset: bool,
-    needs_manoeuvre: bool,
-    decimals: usize,
-    meaning: &'static str,
-) -> Quantity {
-    Quantity {
-        name,
-        takes_preset,
-        needs_manoeuvre,
-        decimals,
-        meaning,
-    }
 }
 
 /// A placeholder found in a reveal.
@@ -400,6 +312,22 @@ impl Lesson {
                     ));
                 }
             }
+            if let Some(t) = s.action.as_ref().and_then(|a| a.sequences.as_ref()) {
+                if flies {
+                    return Err(FormatError::key(
+                        at("action.sequences"),
+                        "a step flies a manoeuvre or input sequences, not both",
+                    ));
+                }
+                // The app's vehicles have four motors and step 1 ms.
+                let list = t.to_sequences(&at("action.sequences"), 4, 0.001)?;
+                if list.is_empty() {
+                    return Err(FormatError::key(
+                        at("action.sequences"),
+                        "no sequences listed",
+                    ));
+                }
+            }
             if let Some(m) = s.action.as_ref().and_then(|a| a.manoeuvre) {
                 if m == Experiment::Hover {
                     return Err(FormatError::key(
@@ -415,6 +343,19 @@ impl Lesson {
                     "reveal"
                 };
                 let found = placeholders(text).map_err(|e| FormatError::key(at(key), e))?;
+                let sequences = s.action.as_ref().is_some_and(|a| a.sequences.is_some());
+                if let Some(p) = found
+                    .iter()
+                    .find(|p| p.quantity.needs_sequences && !sequences)
+                {
+                    return Err(FormatError::key(
+                        at(key),
+                        format!(
+                            "{{{}}} needs the step to fly input sequences (action.sequences)",
+                            p.key
+                        ),
+                    ));
+                }
                 if let Some(p) = found.iter().find(|p| p.quantity.needs_manoeuvre && !flies) {
                     return Err(FormatError::key(
                         at(key),
@@ -435,6 +376,22 @@ impl Lesson {
         let prop = crate::formats::propeller_csv::apc_9x45mr();
         let env = Environment::default();
         for (i, s) in self.steps.iter().enumerate() {
+            if let Some(text) = &s.scenario {
+                let at = format!("step[{i}].scenario");
+                if s.preset.is_some() {
+                    return Err(FormatError::key(
+                        at,
+                        "a step flies a preset or a scenario, not both",
+                    ));
+                }
+                let sc =
+                    step_scenario(text).map_err(|e| FormatError::key(at.clone(), e.to_string()))?;
+                crate::physics::presets::paper_layout_arm_m(&sc.vehicle)
+                    .map_err(|e| FormatError::key(at.clone(), e.to_string()))?;
+                trim(&sc.vehicle, &sc.environment).map_err(|e| {
+                    FormatError::key(at.clone(), format!("its vehicle does not trim: {e}"))
+                })?;
+            }
             for p in s.preset.iter().chain(&s.compare) {
                 trim(&p.vehicle(&prop), &env).map_err(|e| {
                     FormatError::key(
@@ -446,6 +403,12 @@ impl Lesson {
         }
         Ok(())
     }
+}
+
+/// The scenario a step's `scenario` text describes (files cannot be named:
+/// a lesson plays in the browser too), checked as a scenario file is.
+pub fn step_scenario(text: &str) -> Result<crate::physics::Scenario, FormatError> {
+    crate::formats::scenario::ScenarioFile::from_toml(text).and_then(|f| f.to_scenario(None))
 }
 
 /// Whether a TOML text is a lesson (it has a `[[step]]` table) rather than a scenario.

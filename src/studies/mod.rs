@@ -4,5 +4,6 @@
 pub mod bench;
 pub mod experiments;
 pub mod lessons;
+pub mod quantities;
 pub mod replay;
 pub mod sweep;

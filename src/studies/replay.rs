@@ -374,6 +374,7 @@ pub fn example() -> Result<Example, ModelError> {
             steps: vec![],
             disturbances: vec![],
             setpoints: vec![],
+            sequences: vec![],
         },
     };
     let fly = |truth: &Corrections| -> Result<FlightLog, ModelError> {

@@ -255,3 +255,52 @@ mod app {
         );
     }
 }
+
+#[test]
+fn a_scenario_step_flies_its_vehicle_and_options_from_trim() {
+    let mut lessons = Lessons::default();
+    let mut live = LiveSim::new(Preset::VTail);
+    let mut sections = Sections::default();
+    let mut camera = OrbitCamera::default();
+    lessons
+        .go("plain-quad-yaw", 3, &mut live, &mut sections)
+        .unwrap();
+    // The step's scenario: the plain quad with a 50 ms motor lag, at its trim.
+    assert_eq!(live.config.options.model.motor_time_constant_s, 0.05);
+    assert_eq!(live.vehicle().motors[1].tilt_deg(), [0.0, 0.0]);
+    let trim = live.main.trim().unwrap().to_vec();
+    assert_eq!(live.config.rpm_commands(), trim);
+    play_step(&mut lessons, &mut live, &mut camera);
+    // The lag delays the yaw but not its end: the angular impulse is the
+    // same and nothing damps yaw (the reveal says so).
+    let ratio = lessons.values["ratio_to_preset:normal"];
+    assert!((ratio - 1.0).abs() < 0.01, "{ratio}");
+    let prop = tiltlab::formats::propeller_csv::apc_9x45mr();
+    let (ideal, _) = experiments::run(Preset::Normal, Experiment::Yaw, &prop).unwrap();
+    assert_eq!(
+        lessons.values["preset_peak_rad_s:normal"],
+        experiments::manoeuvre_peak_rate(Experiment::Yaw, &ideal)
+    );
+    // Later: at the end of the pulse the lagged quad turns clearly slower.
+    let (_, _, step) = lessons.current().unwrap();
+    let mut lagged =
+        tiltlab::studies::lessons::step_scenario(step.scenario.as_deref().unwrap()).unwrap();
+    lagged.run = experiments::scenario(Preset::Normal, Experiment::Yaw, &prop).run;
+    let (lag, _) = lagged.run_collect(1).unwrap();
+    let end = Experiment::Yaw.input_start_s() + Experiment::Yaw.input_duration_s();
+    let r_at = |rs: &[tiltlab::physics::StepRecord]| {
+        rs.iter()
+            .find(|r| (r.t_s - end).abs() < 1e-9)
+            .unwrap()
+            .state
+            .rate_body_rad_s
+            .z
+            .abs()
+    };
+    assert!(
+        r_at(&lag) < 0.8 * r_at(&ideal),
+        "{} vs {}",
+        r_at(&lag),
+        r_at(&ideal)
+    );
+}

@@ -17,6 +17,7 @@ mod panel_fit;
 mod present;
 #[cfg(not(target_arch = "wasm32"))]
 mod render_scene;
+mod sequences;
 #[cfg(not(target_arch = "wasm32"))]
 mod shaders;
 mod teach;

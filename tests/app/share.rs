@@ -91,7 +91,14 @@ proptest! {
     #[test]
     fn mutated_views_never_panic(k in 0usize..400, c in any::<char>()) {
         use tiltlab::app::share::ShareView;
-        let view = ShareView { stabilised: true, compare: vec![Preset::Normal], camera: Some(Default::default()), open_panels: vec!["View".into()] };
+        let sequences = tiltlab::formats::scenario::SequenceTables::from_sequences(&[tiltlab::physics::sequences::Sequence {
+            shape: tiltlab::physics::sequences::Shape::Chirp { start_hz: 1.0, end_hz: 4.0 },
+            channel: tiltlab::physics::sequences::Channel::Motor(2),
+            start_s: 0.5,
+            duration_s: 1.0,
+            amplitude: 80.0,
+        }]);
+        let view = ShareView { stabilised: true, compare: vec![Preset::Normal], camera: Some(Default::default()), open_panels: vec!["View".into()], sequences };
         let good = view.fragment(&LiveConfig::preset(Preset::VTail));
         let mut chars: Vec<char> = good.chars().collect();
         let k = k % chars.len();
@@ -190,6 +197,17 @@ fn the_view_part_round_trips_and_old_links_have_none() {
             ..OrbitCamera::default()
         }),
         open_panels: vec!["Flight mode".into(), "Compare configurations".into()],
+        sequences: tiltlab::formats::scenario::SequenceTables::from_sequences(&[
+            tiltlab::physics::sequences::Sequence {
+                shape: tiltlab::physics::sequences::Shape::Doublet,
+                channel: tiltlab::physics::sequences::Channel::Axis(
+                    tiltlab::physics::sequences::DriveAxis::Pitch,
+                ),
+                start_s: 0.25,
+                duration_s: 0.5,
+                amplitude: -0.02,
+            },
+        ]),
     };
     let frag = view.fragment(&config);
     assert!(frag.starts_with(&config.to_fragment()));
@@ -229,6 +247,10 @@ fn a_hostile_view_is_refused_by_name() {
             "view.camera.target[0]",
         ),
         (r#"{"stabilised":"yes"}"#, "view.stabilised"),
+        (
+            r#"{"sequences":{"doublets":[{"axis":"sideways","start_s":0,"duration_s":1,"amplitude_n_m":1}]}}"#,
+            "view.sequences.doublets[0].axis",
+        ),
         (r#"{"zoom":2}"#, "view"),
     ] {
         let e = ShareView::from_fragment(&format!("{base}&view={}", enc(json)))

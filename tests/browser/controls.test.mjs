@@ -260,9 +260,11 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
         return { how: 'clicked', effect, list };
       }
       case 'combo_box': {
+        const shut = new Set((await controls(what)).map(keyOf));
         await click(c);
         const opened = await controls(what);
-        const options = opened.filter((d) => d.role === 'option');
+        // Its options: what opening it showed (egui's selectable labels in the popup).
+        const options = opened.filter((d) => (d.role === 'option' || d.role === 'selectable') && !shut.has(keyOf(d)));
         note(opened);
         for (const o of options) {
           // Each option from a freshly opened list.

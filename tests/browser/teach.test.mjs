@@ -155,3 +155,80 @@ test('the 3D view shows the lift split, the moment arrows and the yaw ledger', a
   await clickControl(page, 'View', section);
   assert.deepEqual(pageErrors, []);
 });
+
+test('input sequences: added, typed into, drawn, flown from trim, shared and removed', async () => {
+  const name = 'Input sequences';
+  await clickControl(page, name);
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', trim: true, reset: true, paused: false, time_scale: 1 }));
+  const trimmed = (await state()).rpm_command;
+  // Motor 3's plot colour (plots.rs PLOT_COLOURS[2]) before anything is drawn.
+  const green = [110, 200, 110];
+  const before = await sidePanelPixels(green);
+  await clickControl(page, 'Add doublet');
+  await waitFor('a doublet', (s) => s.sequences.count === 1, 20000);
+  await clickControl(page, 'Add chirp');
+  const two = await waitFor('a chirp', (s) => s.sequences.count === 2, 20000);
+  assert.equal(two.sequences.tables.doublets[0].axis, 'roll');
+  assert.equal(two.sequences.tables.chirps[0].axis, 'pitch');
+  // The doublet on yaw (its channel box), then its amplitude typed in.
+  await clickControl(page, 'on', { role: 'combo_box' });
+  await clickControl(page, 'yaw', { role: 'selectable' });
+  await waitFor('the yaw doublet', (s) => s.sequences.tables.doublets[0].axis === 'yaw', 20000);
+  const field = await findControl(page, 'amplitude', { role: 'drag_value' });
+  await page.mouse.click((field.rect[0] + field.rect[2]) / 2, (field.rect[1] + field.rect[3]) / 2);
+  await sleep(200);
+  await page.keyboard.press('Control+A');
+  await page.keyboard.type('0.02');
+  await page.keyboard.press('Enter');
+  await waitFor('the typed amplitude', (s) => s.sequences.tables.doublets[0].amplitude_n_m === 0.02, 20000);
+  // Drawn: each motor's speed change in its colour (the plot scrolled into view by its legend).
+  for (let i = 0; i < 30; i++) {
+    const m3 = await findControl(page, 'M3', { role: 'checkbox' });
+    const y = (m3.rect[1] + m3.rect[3]) / 2;
+    if (y > 150 && y < 700) break;
+    await page.mouse.move(100, 400);
+    await page.mouse.wheel(0, Math.max(-300, Math.min(300, y - 500)));
+    await sleep(200);
+  }
+  await sleep(300);
+  const drawn = await sidePanelPixels(green);
+  console.log('motor-3-coloured pixels in the side panel', { before, drawn });
+  assert.ok(drawn > before + 40, `motor 3's line: ${drawn} pixels of its colour, ${before} before`);
+  fs.mkdirSync(out, { recursive: true });
+  await page.screenshot({ path: path.join(out, `sequences-${BACKEND}.png`) });
+  // A share link carries the list; opened again it comes back.
+  const link = await page.evaluate(() => window.tiltlab.shareLink());
+  const tables = (await state()).sequences.tables;
+  // Flown from trim: the yaw doublet turns the body positive first.
+  await clickControl(page, 'Fly sequences from trim');
+  const flying = await waitFor('the sequences to fly', (s) => s.sequences.playing_s !== null, 20000);
+  assert.match(flying.info, /sequences/);
+  assert.equal(flying.sequences.playing_until_s, 4.5);
+  const turning = await waitFor('a yaw rate', (s) => s.r > 0.05 || s.sequences.playing_s === null);
+  assert.ok(turning.r > 0.05, `r = ${turning.r} at t = ${turning.t}`);
+  const ended = await waitFor('the sequences to end', (s) => s.sequences.playing_s === null);
+  assert.match(ended.info, /ended/);
+  ended.rpm_command.forEach((r, i) => assert.ok(Math.abs(r - trimmed[i]) < 1e-6, `M${i + 1}: ${r} vs ${trimmed[i]}`));
+  await clickControl(page, 'Remove');
+  await waitFor('one left', (s) => s.sequences.count === 1 && s.sequences.tables.chirps.length === 1, 20000);
+  await clickControl(page, 'Clear the list');
+  await waitFor('an empty list', (s) => s.sequences.count === 0, 20000);
+  // Pasted into the address bar, as a user opens a link.
+  await page.evaluate((l) => { window.location.hash = l.split('#')[1]; }, link);
+  const back = await waitFor('the shared list', (s) => s.sequences.count === 2, 20000);
+  assert.deepEqual(back.sequences.tables, tables);
+  // A hostile one is refused by name and the list stays.
+  const bad = link.replace('%22axis%22%3A%22yaw%22', '%22axis%22%3A%22sideways%22');
+  assert.notEqual(bad, link);
+  await page.evaluate((l) => { window.location.hash = l.split('#')[1]; }, bad);
+  const s = await waitFor('the refusal', (s) => /view\.sequences\.doublets\[0\]\.axis/.test(s.notice || ''), 20000);
+  assert.equal(s.sequences.count, 2);
+  // Kept with the session: a reload brings the list back.
+  await sleep(2500); // the session is saved every 2 s
+  await page.reload();
+  await page.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
+  const reloaded = await waitFor('the list after a reload', (s) => s.sequences.count === 2, 20000);
+  assert.deepEqual(reloaded.sequences.tables, tables);
+  await page.evaluate(() => window.tiltlab.setConfig({ sequences: {} }));
+  assert.deepEqual(pageErrors, []);
+});

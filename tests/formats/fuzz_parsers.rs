@@ -18,6 +18,7 @@ use tiltlab::studies::replay::{self, Corrections};
 
 const SCENARIO: &str = include_str!("../../scenarios/issue_example.toml");
 const CONTROLLED: &str = include_str!("../../scenarios/vtail_controlled.toml");
+const SEQUENCES: &str = include_str!("../../scenarios/vtail_sequences.toml");
 const BENCH: &str = include_str!("../../assets/validation/bench.csv");
 const VALIDATION_SCENARIO: &str = include_str!("../../assets/validation/vtail.toml");
 
@@ -185,6 +186,15 @@ proptest! {
         let d = dup % lines.len();
         doubled.insert(d, lines[d]);
         scenario(&doubled.join("\n"));
+    }
+
+    #[test]
+    fn sequences_scenario_with_hostile_numbers_and_words(k in 0usize..40, v in proptest::sample::select(NASTY), w in 0usize..4, word in proptest::sample::select(&["\"sideways\"", "\"\"", "-1", "1e300", "[1]", "\"motor\"", "nan"][..])) {
+        scenario(&swap_number(SEQUENCES, k, v));
+        // Replace one of the channel values (axis or motor) with a hostile word.
+        let keys = ["axis = \"yaw\"", "motor = 4", "axis = \"thrust\"", "start_hz = 1.0"];
+        let (key, _) = keys[w].split_once(" = ").unwrap();
+        scenario(&SEQUENCES.replacen(keys[w], &format!("{key} = {word}"), 1));
     }
 
     #[test]

@@ -109,6 +109,114 @@ fn a_bad_lesson_is_refused_naming_the_step_and_the_key() {
 }
 
 #[test]
+fn a_steps_input_sequences_are_checked_by_key() {
+    let seq = |action: &str, reveal: &str| {
+        GOOD.replace("action = { manoeuvre = \"yaw\" }", action)
+            .replace("peak {peak_rate_rad_s}, {ratio_to_preset:normal} x", reveal)
+    };
+    let good = seq(
+        r#"action = { sequences = { doublets = [{ axis = "yaw", start_s = 0.2, duration_s = 0.4, amplitude_n_m = 0.01 }] } }"#,
+        "yaw {sequence_peak_yaw_rate_rad_s}",
+    );
+    let l = Lesson::from_toml(&good).unwrap();
+    l.check().unwrap();
+    let t = l.steps[0]
+        .action
+        .as_ref()
+        .unwrap()
+        .sequences
+        .as_ref()
+        .unwrap();
+    assert_eq!(t.doublets.len(), 1);
+    for (from, to, names) in [
+        (
+            "axis = \"yaw\", start_s = 0.2, duration_s = 0.4, amplitude_n_m = 0.01",
+            "motor = 5, start_s = 0.2, duration_s = 0.4, amplitude_rpm = 10.0",
+            "step[0].action.sequences.doublets[0].motor",
+        ),
+        (
+            "amplitude_n_m = 0.01",
+            "amplitude_rpm = 10.0",
+            "step[0].action.sequences.doublets[0].amplitude_rpm",
+        ),
+        (
+            "duration_s = 0.4",
+            "duration_s = -1.0",
+            "step[0].action.sequences.doublets[0].duration_s",
+        ),
+        (
+            "doublets = [",
+            "chirps = [",
+            "step[0].action.sequences.chirps[0].start_hz",
+        ),
+        (
+            "sequences = {",
+            "manoeuvre = \"yaw\", sequences = {",
+            "step[0].action.sequences",
+        ),
+    ] {
+        let e = refused(&good.replace(from, to));
+        assert!(e.contains(names), "{from} -> {to}: {e}");
+    }
+    // A sequence's number in a step that flies none.
+    let e = refused(&seq(
+        "action = { camera = \"top\" }",
+        "yaw {sequence_peak_yaw_rate_rad_s}",
+    ));
+    assert!(
+        e.contains("step[0].reveal") && e.contains("action.sequences"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_steps_scenario_vehicle_is_checked_as_a_scenario_file() {
+    let shipped = shipped();
+    let quad = shipped
+        .iter()
+        .flatten()
+        .find(|l| l.id == "plain-quad-yaw")
+        .unwrap();
+    let step = quad.steps.iter().find(|s| s.scenario.is_some()).unwrap();
+    let text = step.scenario.clone().unwrap();
+    let sc = tiltlab::studies::lessons::step_scenario(&text).unwrap();
+    assert_eq!(sc.vehicle.options.motor_time_constant_s, 0.05);
+    let lesson_with = |scenario: &str, extra: &str| {
+        format!(
+            "id = \"t\"\ntitle = \"T\"\nsummary = \"s\"\n\n[[step]]\ntitle = \"one\"\ntext = \"x\"\n{extra}scenario = '''\n{scenario}\n'''\n"
+        )
+    };
+    Lesson::from_toml(&lesson_with(&text, ""))
+        .unwrap()
+        .check()
+        .unwrap();
+    for (scenario, extra, names) in [
+        (
+            text.replace("mass_kg = 1.2", "mass_kg = -1.0"),
+            "",
+            "step[0].scenario: vehicle.mass_kg",
+        ),
+        (text.clone(), "preset = \"vtail\"\n", "step[0].scenario"),
+        (
+            text.replace(
+                "[[motors]]\nposition_m = [-0.2, 0.2, 0.0]\nspin = \"ccw\"",
+                "",
+            ),
+            "",
+            "step[0].scenario: motors",
+        ),
+        (
+            text.replace("data = \"apc-9x4.5mr\"", "data = \"apc-1x1\""),
+            "",
+            "step[0].scenario: propeller.data",
+        ),
+    ] {
+        let e = refused(&lesson_with(&scenario, extra));
+        assert!(e.contains(names), "{names}: {e}");
+    }
+}
+
+#[test]
 fn placeholders_are_read_and_filled() {
     let p = placeholders("a {peak_rate_rad_s} b {ratio_to_preset:normal} c").unwrap();
     assert_eq!(p.len(), 2);

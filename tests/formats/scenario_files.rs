@@ -260,3 +260,99 @@ fn controller_keys_are_checked_by_name() {
     let open = format!("{}{}", &open[..start], &open[end..]);
     rejected(&open, "run.setpoints");
 }
+
+const SEQUENCES: &str = include_str!("../../scenarios/vtail_sequences.toml");
+
+#[test]
+fn the_sequences_example_reads_flies_and_reads_back() {
+    use tiltlab::physics::sequences::{Channel, DriveAxis, Shape};
+    let sc = parse(SEQUENCES).unwrap();
+    let s = &sc.run.sequences;
+    assert_eq!(s.len(), 3);
+    // Steps first, then doublets, then chirps (the order of the tables).
+    assert_eq!(s[0].shape, Shape::Step);
+    assert_eq!(s[0].channel, Channel::Axis(DriveAxis::Thrust));
+    assert_eq!(
+        (s[0].start_s, s[0].duration_s, s[0].amplitude),
+        (3.2, 0.5, 0.5)
+    );
+    assert_eq!(s[1].shape, Shape::Doublet);
+    assert_eq!(s[1].channel, Channel::Axis(DriveAxis::Yaw));
+    assert_eq!(s[1].amplitude, 0.01);
+    assert_eq!(
+        s[2].shape,
+        Shape::Chirp {
+            start_hz: 1.0,
+            end_hz: 10.0
+        }
+    );
+    // `motor = 4` in the file is the fourth motor.
+    assert_eq!(s[2].channel, Channel::Motor(3));
+    let (records, outcome) = sc.run_collect(1).unwrap();
+    assert!(outcome.stopped.is_none());
+    let at = |t: f64| records.iter().find(|r| (r.t_s - t).abs() < 1e-9).unwrap();
+    // The yaw doublet turns the vehicle one way, then brakes it.
+    assert!(at(0.7).state.rate_body_rad_s.z > 0.0);
+    // During the chirp motor 4 leaves its trim speed by the chirp's value.
+    let base = &outcome.base_rpm;
+    let k = 2000;
+    let want = base[3] + s[2].value_at_step(k, 0.001);
+    assert_eq!(at(2.0).motors[3].rpm, want);
+    // The thrust step climbs (NED z falls).
+    assert!(at(3.7).state.velocity_nav_m_s.z < at(3.2).state.velocity_nav_m_s.z);
+    let back = parse(&ScenarioFile::from_scenario(&sc).to_toml()).unwrap();
+    assert_eq!(back.run, sc.run);
+}
+
+#[test]
+fn sequence_keys_are_checked_by_name() {
+    let sub = |from: &str, to: &str| {
+        assert!(SEQUENCES.contains(from), "{from}");
+        SEQUENCES.replacen(from, to, 1)
+    };
+    rejected(&sub("motor = 4", "motor = 5"), "run.chirps[0].motor");
+    rejected(&sub("motor = 4", "motor = 0"), "run.chirps[0].motor");
+    rejected(
+        &sub("motor = 4", "motor = 4\naxis = \"yaw\""),
+        "run.chirps[0].axis",
+    );
+    rejected(
+        &sub("amplitude_rpm = 100.0", "amplitude_n_m = 0.1"),
+        "run.chirps[0].amplitude_n_m",
+    );
+    rejected(
+        &sub("amplitude_rpm = 100.0", ""),
+        "run.chirps[0].amplitude_rpm",
+    );
+    rejected(
+        &sub("end_hz = 10.0", "end_hz = 900.0"),
+        "run.chirps[0].end_hz",
+    );
+    rejected(&sub("end_hz = 10.0", ""), "run.chirps[0].end_hz");
+    rejected(
+        &sub("axis = \"yaw\"", "axis = \"sideways\""),
+        "run.doublets",
+    );
+    rejected(
+        &sub(
+            "amplitude_n_m = 0.01",
+            "amplitude_n_m = 0.01\nstart_hz = 2.0",
+        ),
+        "run.doublets[0].start_hz",
+    );
+    rejected(
+        &sub("duration_s = 0.4", "duration_s = 0.0"),
+        "run.doublets[0].duration_s",
+    );
+    rejected(
+        &sub("amplitude_n = 0.5", "amplitude_n = nan"),
+        "run.steps[0].amplitude_n",
+    );
+    rejected(
+        &sub(
+            "amplitude_n = 0.5",
+            "amplitude_n = 0.5\ndelta_rpm = [1.0, 2.0, 3.0, 4.0]",
+        ),
+        "run.steps[0].delta_rpm",
+    );
+}

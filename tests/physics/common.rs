@@ -40,6 +40,7 @@ pub fn scenario(
             steps: vec![],
             disturbances: vec![],
             setpoints: vec![],
+            sequences: vec![],
         },
     }
 }

@@ -19,5 +19,6 @@ mod paper_claims;
 mod presets;
 mod propeller_data;
 mod rk4_convergence;
+mod sequences;
 mod trim_hover;
 mod yaw_decoupling;

@@ -111,6 +111,8 @@ pub struct LiveState {
     pub yaw_ledger: Option<crate::physics::moments::YawLedger>,
     /// The mixer's request and the speeds that make it at trim (None without a trim).
     pub mixer: Option<crate::app::live::MixerState>,
+    /// The input sequences listed (the scenario file's tables) and their play.
+    pub sequences: crate::app::live::SequencesState,
 }
 
 impl LiveSim {
@@ -172,6 +174,7 @@ impl LiveSim {
                 .as_ref()
                 .map(|p| crate::physics::moments::YawLedger::new(self.vehicle(), p)),
             mixer: self.mixer_state(),
+            sequences: self.sequences_state(),
             ghosts: self
                 .ghosts
                 .iter()
@@ -221,6 +224,15 @@ impl LiveSim {
             }
             None => None,
         };
+        let sequences = match &patch.sequences {
+            Some(t) => {
+                let n = config.to_vehicle()?.motors.len();
+                let list = t.to_sequences("sequences", n, DT_S)?;
+                super::check_sequences(&list, n)?;
+                Some(list)
+            }
+            None => None,
+        };
         if let Some(presets) = &patch.compare {
             if presets.len() > MAX_GHOSTS {
                 return Err(AppError::field(
@@ -258,6 +270,12 @@ impl LiveSim {
         if let Some(t) = patch.time_scale {
             self.time_scale = t;
         }
+        if let Some(list) = sequences {
+            self.set_sequences(list)?;
+        }
+        if patch.fly_sequences == Some(true) {
+            self.fly_sequences();
+        }
         Ok(())
     }
 
@@ -271,7 +289,14 @@ impl LiveSim {
             controller: None,
             run: RunSpec {
                 base_rpm: BaseRpm::Values(self.config.rpm_commands()),
-                ..RunSpec::hover(10.0)
+                sequences: self.sequences.clone(),
+                // Long enough for every sequence and a second after it.
+                ..RunSpec::hover(
+                    self.sequences
+                        .iter()
+                        .map(|s| s.end_s() + 1.0)
+                        .fold(10.0, f64::max),
+                )
             },
         };
         debug_assert_eq!(sc.run.dt_s, DT_S);

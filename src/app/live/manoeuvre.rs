@@ -227,6 +227,7 @@ impl LiveSim {
         let t = self.main.t_s();
         let Some(m) = &mut self.manoeuvre else {
             self.mixer_after_step();
+            self.sequences_after_step();
             if !self.stabilised {
                 self.guard_free_flight();
             }

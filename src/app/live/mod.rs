@@ -7,6 +7,7 @@ pub mod api;
 pub mod flight;
 mod manoeuvre;
 mod mixer;
+mod sequences;
 
 use crate::app::config::LiveConfig;
 use crate::app::error::AppError;
@@ -18,6 +19,7 @@ pub use api::PeakReport;
 pub use flight::{Flight, Sample, DT_S, HISTORY_S, SAMPLE_EVERY_STEPS};
 pub use manoeuvre::{Manoeuvre, ManoeuvreResult, PresetPeak, MAX_DISTANCE_M, WATCH_AFTER_INPUT_S};
 pub use mixer::{MixerInput, MixerState, MAX_MIX_DURATION_S};
+pub use sequences::{check_sequences, SequencePlay, SequencesState, MAX_SEQUENCE_END_S};
 
 /// Most simulated time one frame may catch up on; beyond it the lag is
 /// dropped and counted in [`LiveSim::behind_s`] (shown in the app).
@@ -86,6 +88,11 @@ pub struct LiveSim {
     pub ghosts: Vec<Ghost>,
     /// The mixer's request (a body moment and thrust) and its flight.
     pub mixer: MixerInput,
+    /// The input sequences listed (edited through [`LiveSim::set_sequences`] or in place, then checked on flying).
+    pub sequences: Vec<crate::physics::sequences::Sequence>,
+    sequence_play: Option<SequencePlay>,
+    /// The peak |p|, |q|, |r| of the last sequences flown (or flying), rad/s.
+    pub sequence_peaks_rad_s: Option<[f64; 3]>,
 }
 
 impl LiveSim {
@@ -125,6 +132,9 @@ impl LiveSim {
             behind_last_s: 0.0,
             ghosts: Vec::new(),
             mixer: MixerInput::default(),
+            sequences: Vec::new(),
+            sequence_play: None,
+            sequence_peaks_rad_s: None,
         };
         s.reset();
         Ok(s)
@@ -169,6 +179,7 @@ impl LiveSim {
     /// A manoeuvre in progress ends and gives back the configuration it changed.
     pub fn reset(&mut self) {
         self.cancel_mix();
+        self.cancel_sequences();
         if let Some(m) = self.manoeuvre.take() {
             self.restore_after(m);
         }
@@ -255,6 +266,7 @@ impl LiveSim {
     pub fn set_stabilised(&mut self, on: bool) -> Result<(), AppError> {
         if on {
             self.cancel_mix();
+            self.cancel_sequences();
             if let Some(m) = self.manoeuvre.take() {
                 self.restore_after(m);
             }
@@ -365,6 +377,9 @@ impl LiveSim {
         let k = self.main.step_index();
         let setpoint = self.sticks.setpoint(&self.gains);
         let direct = self.config.rpm_commands();
+        if self.manoeuvre.is_none() && self.fill_sequence_inputs() {
+            return;
+        }
         match &self.manoeuvre {
             Some(m) => self
                 .main

@@ -11,6 +11,7 @@ pub mod moments;
 pub mod motors;
 pub mod plots;
 pub mod px4;
+pub mod sequences;
 pub mod sweep;
 pub mod validation;
 pub mod vehicle;

@@ -41,6 +41,29 @@ impl Px4Panel {
                 Err(e) => Action::Notice(AppError::from(e).context("PX4 parameters")),
             });
         }
+        if ui
+            .button("Download ArduPilot frame script")
+            .on_hover_text(
+                "a Lua script for ArduPilot's scripted frame (FRAME_CLASS 15, or 16 when the \
+                 vehicle can push sideways on its own): each motor's roll, pitch, yaw and \
+                 throttle factors from the effectiveness matrix",
+            )
+            .clicked()
+        {
+            let rpm = live.config.rpm_commands();
+            actions.push(
+                match crate::formats::ardupilot::frame(live.vehicle(), &rpm) {
+                    Ok(f) => Action::Download {
+                        name: "tiltlab-ardupilot-frame.lua".into(),
+                        text: f.to_lua(
+                            &format!("Tiltlab {}", live.config.preset_key()),
+                            "from the Tiltlab app (drag torque at the current commands)",
+                        ),
+                    },
+                    Err(e) => Action::Notice(AppError::from(e).context("ArduPilot frame")),
+                },
+            );
+        }
         ui.add(
             egui::TextEdit::multiline(&mut self.paste)
                 .hint_text("paste PX4 parameters (CA_ROTOR*) here")

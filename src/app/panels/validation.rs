@@ -111,6 +111,7 @@ impl ValidationPanel {
                 steps: vec![],
                 disturbances: vec![],
                 setpoints: vec![],
+                sequences: vec![],
             },
         };
         let corrections = Corrections {

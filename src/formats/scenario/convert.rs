@@ -275,17 +275,26 @@ impl ScenarioFile {
             }
         };
         let mut steps_out = Vec::new();
+        let mut channel_steps = Vec::new();
         for (i, s) in r.steps.iter().enumerate() {
             let f = format!("run.steps[{i}]");
             non_negative(&format!("{f}.start_s"), s.start_s)?;
             non_negative(&format!("{f}.duration_s"), s.duration_s)?;
-            if s.delta_rpm.len() != n {
+            let delta = match &s.delta_rpm {
+                Some(d) if SequenceTables::is_all_motor_step(s) => d,
+                _ => {
+                    // On one motor or axis: an input sequence (its row index kept for errors).
+                    channel_steps.push((i, s.clone()));
+                    continue;
+                }
+            };
+            if delta.len() != n {
                 return Err(invalid(
                     format!("{f}.delta_rpm"),
-                    format!("needs one value per motor ({n}), got {}", s.delta_rpm.len()),
+                    format!("needs one value per motor ({n}), got {}", delta.len()),
                 ));
             }
-            for (k, x) in s.delta_rpm.iter().enumerate() {
+            for (k, x) in delta.iter().enumerate() {
                 let field = format!("{f}.delta_rpm[{k}]");
                 finite(&field, *x)?;
                 if x.abs() > 1.0e6 {
@@ -295,8 +304,28 @@ impl ScenarioFile {
             steps_out.push(Pulse {
                 start_s: s.start_s,
                 duration_s: s.duration_s,
-                value: s.delta_rpm.clone(),
+                value: delta.clone(),
             });
+        }
+        let mut sequences = Vec::new();
+        for (i, row) in &channel_steps {
+            let f = format!("run.steps[{i}]");
+            sequences.push(row.to_sequence(Table::Steps, &f, n, r.dt_s)?);
+        }
+        let shaped = SequenceTables {
+            steps: vec![],
+            doublets: r.doublets.clone(),
+            chirps: r.chirps.clone(),
+        };
+        sequences.extend(shaped.to_sequences("run", n, r.dt_s)?);
+        if sequences.len() > MAX_SEQUENCES {
+            return Err(invalid(
+                "run",
+                format!(
+                    "at most {MAX_SEQUENCES} input sequences, got {}",
+                    sequences.len()
+                ),
+            ));
         }
         let mut dist = Vec::new();
         for (i, d) in r.disturbances.iter().enumerate() {
@@ -351,6 +380,7 @@ impl ScenarioFile {
             steps: steps_out,
             disturbances: dist,
             setpoints,
+            sequences,
         })
     }
 }
@@ -378,6 +408,7 @@ impl ScenarioFile {
                 }
             })
             .collect();
+        let tables = SequenceTables::from_sequences(&sc.run.sequences);
         let init = &sc.initial;
         let eul = init.euler_rad();
         let initial = (*init != State::default()).then(|| InitialFile {
@@ -421,9 +452,13 @@ impl ScenarioFile {
                     .map(|s| StepFile {
                         start_s: s.start_s,
                         duration_s: s.duration_s,
-                        delta_rpm: s.value.clone(),
+                        delta_rpm: Some(s.value.clone()),
+                        ..Default::default()
                     })
+                    .chain(tables.steps)
                     .collect(),
+                doublets: tables.doublets,
+                chirps: tables.chirps,
                 disturbances: sc
                     .run
                     .disturbances

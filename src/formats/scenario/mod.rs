@@ -13,7 +13,12 @@ use crate::physics::run::Scenario;
 use crate::physics::vehicle::{Options, Spin};
 
 mod convert;
+mod sequences;
 pub use convert::{propeller_from_file, propeller_to_file};
+pub use sequences::{SequenceFile, SequenceTables, Table, MAX_SEQUENCES};
+
+/// A `[[run.steps]]` row (see [`SequenceFile`]).
+pub type StepFile = SequenceFile;
 
 // ---------------------------------------------------------------- file types
 
@@ -131,8 +136,13 @@ pub struct RunFile {
     #[serde(default = "default_dt")]
     pub dt_s: f64,
     pub base_rpm: BaseRpmFile,
+    /// Steps: on every motor (`delta_rpm`), or on one motor or axis.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub steps: Vec<StepFile>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub doublets: Vec<SequenceFile>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub chirps: Vec<SequenceFile>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub disturbances: Vec<DisturbanceFile>,
     /// Controller setpoints (only with a `[controller]` table); overlapping ones add.
@@ -161,14 +171,6 @@ pub struct SetpointFile {
 
 fn default_dt() -> f64 {
     0.001
-}
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct StepFile {
-    pub start_s: f64,
-    pub duration_s: f64,
-    pub delta_rpm: Vec<f64>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
