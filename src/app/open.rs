@@ -33,7 +33,9 @@ impl TiltlabApp {
             }
         };
         let config = LiveConfig::from_fragment(fragment);
-        // The link's sequences are checked against the vehicle they will fly on, before anything opens.
+        // The link's sequences are read and checked against the vehicle they
+        // will fly on before anything opens (None: the link has none).
+        let mut sequences = None;
         if let (Ok(config), Some(v)) = (&config, &view) {
             let motors = match config {
                 Some(c) => c
@@ -42,15 +44,19 @@ impl TiltlabApp {
                     .map_err(AppError::from),
                 None => Ok(self.live.vehicle().motors.len()),
             };
-            let checked = motors.and_then(|n| -> Result<(), AppError> {
+            let checked = motors.and_then(|n| -> Result<_, AppError> {
                 let list = v
                     .sequences
                     .to_sequences("view.sequences", n, crate::app::live::DT_S)?;
-                crate::app::live::check_sequences(&list, n)
+                crate::app::live::check_sequences(&list, n)?;
+                Ok(list)
             });
-            if let Err(e) = checked {
-                self.live.notice = Some(format!("share link: {}", refused(e)));
-                return;
+            match checked {
+                Ok(list) => sequences = (!list.is_empty()).then_some(list),
+                Err(e) => {
+                    self.live.notice = Some(format!("share link: {}", refused(e)));
+                    return;
+                }
             }
         }
         let opened = match config {
@@ -63,26 +69,25 @@ impl TiltlabApp {
             }
         };
         if let (true, Some(v)) = (opened, view) {
-            self.apply_view(v);
+            self.apply_view(v, sequences);
         }
     }
 
     /// A share link's view: flight mode, compared presets, camera, open
-    /// sections, input sequences (a link with none keeps the list).
-    fn apply_view(&mut self, v: share::ShareView) {
+    /// sections, and its input sequences, read and checked (None: a link
+    /// without any keeps the list).
+    fn apply_view(
+        &mut self,
+        v: share::ShareView,
+        sequences: Option<Vec<crate::physics::sequences::Sequence>>,
+    ) {
         let live = &mut self.live;
-        let motors = live.vehicle().motors.len();
         let result = live
             .compare_presets(&v.compare)
             .and_then(|()| live.set_stabilised(v.stabilised))
-            .and_then(|()| {
-                if v.sequences.is_empty() {
-                    return Ok(());
-                }
-                let list =
-                    v.sequences
-                        .to_sequences("view.sequences", motors, crate::app::live::DT_S)?;
-                live.set_sequences(list)
+            .and_then(|()| match sequences {
+                Some(list) => live.set_sequences(list),
+                None => Ok(()),
             });
         if let Err(e) = result {
             self.live.notice = Some(format!("share link: {e}"));

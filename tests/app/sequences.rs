@@ -200,8 +200,7 @@ mod panel {
         assert_eq!(list[1].shape, Shape::Doublet);
         assert!(matches!(list[2].shape, Shape::Chirp { .. }));
         assert_eq!(list[0].channel, Channel::Axis(DriveAxis::Yaw));
-        // The chirp's frequencies have their own fields (the row shows from the next frame).
-        h.step();
+        // The chirp's frequencies have their own fields.
         assert!(h.query_all_by_label("Hz at the end").count() >= 1);
         // A field typed into (as a screen reader sets it) changes that row only.
         h.query_all_by_role_and_label(egui::accesskit::Role::SpinButton, "amplitude")

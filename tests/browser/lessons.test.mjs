@@ -40,7 +40,9 @@ async function until(what, check, ms = 60000) {
 test('a lesson link opens its step; answer, run, and the reveal holds the CLI\'s figures', async () => {
   let l = await until('the link opens the lesson', (l) => l.id === 'vtail-yaw');
   assert.equal(l.step, 2);
-  assert.equal(l.steps, 3);
+  // As many steps as the lesson file has.
+  const file = fs.readFileSync(path.join(root, 'assets/lessons/vtail-yaw.toml'), 'utf8');
+  assert.equal(l.steps, file.split('\n').filter((line) => line.trim() === '[[step]]').length);
   assert.equal(l.phase, 'ready');
   assert.ok(l.lessons.length >= 6, JSON.stringify(l.lessons));
   // The step set the V-tail with the plain quad beside it, and the welcome is closed.

@@ -129,12 +129,9 @@ impl SequencesPanel {
             ui.label(format!("flying: {t:.2} of {:.2} s", p.duration_s));
         }
         let mut remove = None;
-        for (i, s) in live.sequences.clone().iter().enumerate() {
+        for (i, row) in list.iter_mut().enumerate() {
             ui.separator();
-            if let Some(row) = list.get_mut(i) {
-                *row = *s;
-                row_ui(ui, i, row, motors, &mut remove);
-            }
+            row_ui(ui, i, row, motors, &mut remove);
         }
         if let Some(i) = remove {
             list.remove(i);
