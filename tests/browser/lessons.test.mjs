@@ -150,3 +150,46 @@ test('a lesson file opened through the file chooser plays; bad links and calls a
   assert.equal((await lesson()).step, 2);
   assert.deepEqual(pageErrors, []);
 });
+
+// A lesson file's steps as the buttons need them: whether the step has an
+// action, and its prediction's choices and the model's answer.
+function stepsOf(id) {
+  const text = fs.readFileSync(path.join(root, `assets/lessons/${id}.toml`), 'utf8');
+  return text.split(/^\[\[step\]\]\s*$/m).slice(1).map((p) => {
+    const m = p.match(/^\[step\.predict\][\s\S]*?choices\s*=\s*\[([\s\S]*?)\]\s*\nanswer\s*=\s*(\d+)/m);
+    return {
+      action: /^action\s*=/m.test(p),
+      choices: m ? [...m[1].matchAll(/"((?:[^"\\]|\\.)*)"/g)].map((c) => c[1]) : null,
+      answer: m ? Number(m[2]) : null,
+    };
+  });
+}
+
+test('every shipped lesson plays to its end by its buttons', { timeout: 15 * 60 * 1000 }, async () => {
+  const { lessons } = await lesson();
+  // The shipped ones (a lesson opened from a file earlier in this page is not).
+  const shipped = fs.readdirSync(path.join(root, 'assets/lessons')).filter((f) => f.endsWith('.toml')).map((f) => f.slice(0, -5));
+  assert.ok(shipped.length >= 6, JSON.stringify(shipped));
+  for (const id of shipped) {
+    assert.ok(lessons.includes(id), `${id} is not in the app's list: ${JSON.stringify(lessons)}`);
+    const steps = stepsOf(id);
+    await page.evaluate((id) => window.tiltlab.lessonGo(id, 1), id);
+    await until(`${id} opens`, (l) => l.id === id && l.step === 1 && l.steps === steps.length);
+    for (let s = 0; s < steps.length; s++) {
+      const st = steps[s];
+      await until(`${id} step ${s + 1}`, (l) => l.step === s + 1);
+      if (st.choices) {
+        await clickControl(page, st.choices[st.answer], { role: 'radio' });
+        await until(`${id} step ${s + 1} answered`, (l) => l.answered[String(s + 1)] === st.answer);
+      }
+      if (st.action || st.choices) {
+        await clickControl(page, st.action ? 'Run it' : 'Show me');
+        const l = await until(`${id} step ${s + 1} revealed`, (l) => l.phase === 'revealed', 120000);
+        for (const [k, v] of Object.entries(l.values)) assert.ok(Number.isFinite(v), `${id} step ${s + 1}: {${k}} = ${v}`);
+      }
+      await clickControl(page, s + 1 < steps.length ? 'Next' : 'Finish');
+    }
+    await until(`${id} finished`, (l) => l.id === null);
+  }
+  assert.deepEqual(pageErrors, []);
+});
