@@ -23,7 +23,7 @@ mod mix;
 mod paper;
 mod replay;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand};
 use tiltlab::formats::per3::parse_per3;
@@ -305,14 +305,8 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Command::Px4 {
             command: Px4Command::Export { scenario },
         } => {
-            let sc = tiltlab::formats::scenario::load(&scenario).map_err(|e| e.to_string())?;
             // KM is taken at the run's base speeds; a vehicle with no trim has none to give.
-            let rpm = sc.base_rpm().map_err(|e| {
-                format!(
-                    "{}: KM needs the motor speeds: {e}; give run.base_rpm explicitly",
-                    scenario.display()
-                )
-            })?;
+            let (sc, rpm) = scenario_at_base_speeds(&scenario, "KM")?;
             let rotors = tiltlab::formats::px4::rotors(&sc.vehicle, &rpm)
                 .map_err(|e| format!("{}: {e}", scenario.display()))?;
             let text = tiltlab::formats::px4::export_params(
@@ -325,14 +319,8 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Command::Ardupilot {
             command: ArdupilotCommand::Export { scenario },
         } => {
-            let sc = tiltlab::formats::scenario::load(&scenario).map_err(|e| e.to_string())?;
             // The drag-torque ratios are taken at the run's base speeds.
-            let rpm = sc.base_rpm().map_err(|e| {
-                format!(
-                    "{}: the yaw factors need the motor speeds: {e}; give run.base_rpm explicitly",
-                    scenario.display()
-                )
-            })?;
+            let (sc, rpm) = scenario_at_base_speeds(&scenario, "the yaw factors")?;
             let frame = tiltlab::formats::ardupilot::frame(&sc.vehicle, &rpm)
                 .map_err(|e| format!("{}: {e}", scenario.display()))?;
             let text = frame.to_lua(
@@ -482,6 +470,19 @@ fn sweep(preset: Preset, tilt: &str, max_rpm: f64, json: bool) -> Result<(), Str
         }
     }
     Ok(())
+}
+
+/// A scenario file and its run's base speeds (the trim, or the speeds
+/// given), which `what` needs; a vehicle with no trim is said so.
+fn scenario_at_base_speeds(path: &Path, what: &str) -> Result<(Scenario, Vec<f64>), String> {
+    let sc = tiltlab::formats::scenario::load(path).map_err(|e| e.to_string())?;
+    let rpm = sc.base_rpm().map_err(|e| {
+        format!(
+            "{}: {what} needs the motor speeds: {e}; give run.base_rpm explicitly",
+            path.display()
+        )
+    })?;
+    Ok((sc, rpm))
 }
 
 /// `tiltlab px4 import`: the scenario of a PX4 parameter file.

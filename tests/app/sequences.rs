@@ -33,6 +33,22 @@ fn chirp_on_motor_2() -> Sequence {
     }
 }
 
+/// The live vehicle with `list` as a scenario from the speeds `trim`, for `duration_s`.
+fn as_scenario(live: &LiveSim, trim: &[f64], list: Vec<Sequence>, duration_s: f64) -> Scenario {
+    Scenario {
+        name: "app".into(),
+        vehicle: live.vehicle().clone(),
+        environment: *live.environment(),
+        initial: State::default(),
+        controller: None,
+        run: RunSpec {
+            base_rpm: BaseRpm::Values(trim.to_vec()),
+            sequences: list,
+            ..RunSpec::hover(duration_s)
+        },
+    }
+}
+
 #[test]
 fn flying_the_list_is_the_scenario_run_bit_for_bit_then_trim() {
     let mut live = LiveSim::new(Preset::VTail);
@@ -44,18 +60,7 @@ fn flying_the_list_is_the_scenario_run_bit_for_bit_then_trim() {
     let trim = live.main.trim().unwrap().to_vec();
     assert_eq!(live.sequence_play().unwrap().duration_s, 0.7);
     // The same vehicle and list as a scenario, flown by the core's run loop.
-    let sc = Scenario {
-        name: "app".into(),
-        vehicle: live.vehicle().clone(),
-        environment: *live.environment(),
-        initial: State::default(),
-        controller: None,
-        run: RunSpec {
-            base_rpm: BaseRpm::Values(trim.clone()),
-            sequences: list,
-            ..RunSpec::hover(0.6)
-        },
-    };
+    let sc = as_scenario(&live, &trim, list, 0.6);
     let (records, _) = sc.run_collect(1).unwrap();
     for _ in 0..600 {
         live.step_once();
@@ -296,18 +301,7 @@ fn the_vtail_lessons_doublet_step_reveals_the_runs_peaks_and_its_answer_holds() 
     assert_eq!(list.len(), 1);
     let trim = live.main.trim().unwrap().to_vec();
     // The same doublet through the core's run loop, from the same trim.
-    let sc = Scenario {
-        name: "lesson".into(),
-        vehicle: live.vehicle().clone(),
-        environment: *live.environment(),
-        initial: State::default(),
-        controller: None,
-        run: RunSpec {
-            base_rpm: BaseRpm::Values(trim.clone()),
-            sequences: list.clone(),
-            ..RunSpec::hover(list[0].end_s())
-        },
-    };
+    let sc = as_scenario(&live, &trim, list.clone(), list[0].end_s());
     let (records, _) = sc.run_collect(1).unwrap();
     let peak = |i: usize| {
         records
