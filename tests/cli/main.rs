@@ -3,6 +3,7 @@
 #![allow(clippy::unwrap_used)]
 
 mod analyse;
+mod ardupilot;
 
 use std::path::PathBuf;
 use std::process::Command;

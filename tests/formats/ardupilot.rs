@@ -1,9 +1,7 @@
 //! ArduPilot's scripted frame (issue 12, section 8): the paper's normal quad
 //! mixes as ArduPilot's built-in QUAD X (with the paper's propellers turning
 //! the other way), the V-tail's tilted pair carries more yaw, a fully
-//! actuated hexarotor gets the 6DoF frame, and the CLI writes the script.
-
-use std::process::Command;
+//! actuated hexarotor gets the 6DoF frame (the CLI: tests/cli/ardupilot.rs).
 
 use glam::DVec3;
 use tiltlab::formats::ardupilot::{frame, Frame};
@@ -123,44 +121,4 @@ fn a_fully_actuated_hexarotor_gets_the_6dof_frame() {
     assert!((most(&|m| m.roll) - 0.5).abs() < 1e-12);
     assert!((most(&|m| m.forward) - 1.0).abs() < 1e-12);
     assert!((most(&|m| m.right) - 1.0).abs() < 1e-12);
-}
-
-#[test]
-fn the_cli_writes_the_script_and_refuses_a_bad_file_by_name() {
-    let bin = env!("CARGO_BIN_EXE_tiltlab");
-    let out = Command::new(bin)
-        .args(["ardupilot", "export", "scenarios/vtail_sequences.toml"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let lua = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(
-        lua.matches("MotorsMatrix:add_motor_raw(").count(),
-        4,
-        "{lua}"
-    );
-    assert!(lua.contains("FRAME_CLASS = 15"));
-    assert!(
-        lua.contains("motors:set_frame_string(\"vtail-sequences\")"),
-        "{lua}"
-    );
-    let dir = std::env::temp_dir().join(format!("tiltlab-ap-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let bad = dir.join("bad.toml");
-    let text = std::fs::read_to_string("scenarios/vtail_sequences.toml")
-        .unwrap()
-        .replace("mass_kg = 1.2", "mass_kg = 0.0");
-    std::fs::write(&bad, text).unwrap();
-    let out = Command::new(bin)
-        .args(["ardupilot", "export"])
-        .arg(&bad)
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("vehicle.mass_kg"), "{err}");
 }

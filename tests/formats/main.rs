@@ -2,8 +2,6 @@
 //! flight-log replay, one test binary.
 #![allow(clippy::unwrap_used)]
 
-// Runs the `tiltlab` binary too (CARGO_BIN_EXE_tiltlab needs its `cli` feature).
-#[cfg(feature = "cli")]
 mod ardupilot;
 mod fuzz_parsers;
 mod lessons;
