@@ -277,14 +277,12 @@ impl Lessons {
             live.time_scale = ts;
         }
         if let Some(t) = &action.sequences {
-            let listed = t
-                .to_sequences(
-                    "action.sequences",
-                    live.vehicle().motors.len(),
-                    crate::app::live::DT_S,
-                )
-                .map_err(AppError::from)
-                .and_then(|list| live.set_sequences(list));
+            let listed = crate::app::live::read_sequences(
+                t,
+                "action.sequences",
+                live.vehicle().motors.len(),
+            )
+            .and_then(|list| live.set_sequences(list));
             match listed {
                 Ok(()) => {
                     live.fly_sequences();

@@ -44,13 +44,8 @@ impl TiltlabApp {
                     .map_err(AppError::from),
                 None => Ok(self.live.vehicle().motors.len()),
             };
-            let checked = motors.and_then(|n| -> Result<_, AppError> {
-                let list = v
-                    .sequences
-                    .to_sequences("view.sequences", n, crate::app::live::DT_S)?;
-                crate::app::live::check_sequences(&list, n)?;
-                Ok(list)
-            });
+            let checked = motors
+                .and_then(|n| crate::app::live::read_sequences(&v.sequences, "view.sequences", n));
             match checked {
                 Ok(list) => sequences = (!list.is_empty()).then_some(list),
                 Err(e) => {
@@ -192,10 +187,7 @@ impl TiltlabApp {
                 self.camera = s.camera;
                 self.scene = s.scene;
                 let motors = self.live.vehicle().motors.len();
-                let listed = s
-                    .sequences
-                    .to_sequences("sequences", motors, crate::app::live::DT_S)
-                    .map_err(AppError::from)
+                let listed = crate::app::live::read_sequences(&s.sequences, "sequences", motors)
                     .and_then(|list| self.live.set_sequences(list));
                 if let Err(e) = listed {
                     self.live.notice =

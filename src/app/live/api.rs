@@ -225,12 +225,11 @@ impl LiveSim {
             None => None,
         };
         let sequences = match &patch.sequences {
-            Some(t) => {
-                let n = config.to_vehicle()?.motors.len();
-                let list = t.to_sequences("sequences", n, DT_S)?;
-                super::check_sequences(&list, n)?;
-                Some(list)
-            }
+            Some(t) => Some(super::read_sequences(
+                t,
+                "sequences",
+                config.to_vehicle()?.motors.len(),
+            )?),
             None => None,
         };
         if let Some(presets) = &patch.compare {

@@ -19,7 +19,9 @@ pub use api::PeakReport;
 pub use flight::{Flight, Sample, DT_S, HISTORY_S, SAMPLE_EVERY_STEPS};
 pub use manoeuvre::{Manoeuvre, ManoeuvreResult, PresetPeak, MAX_DISTANCE_M, WATCH_AFTER_INPUT_S};
 pub use mixer::{MixerInput, MixerState, MAX_MIX_DURATION_S};
-pub use sequences::{check_sequences, SequencePlay, SequencesState, MAX_SEQUENCE_END_S};
+pub use sequences::{
+    check_sequences, read_sequences, SequencePlay, SequencesState, MAX_SEQUENCE_END_S,
+};
 
 /// Most simulated time one frame may catch up on; beyond it the lag is
 /// dropped and counted in [`LiveSim::behind_s`] (shown in the app).

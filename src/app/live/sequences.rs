@@ -65,6 +65,19 @@ pub fn check_sequences(list: &[Sequence], motors: usize) -> Result<(), AppError>
     Ok(())
 }
 
+/// The list a share link, `setConfig`, the session or a lesson step gives
+/// (the scenario file's tables under `prefix`), checked for a vehicle of
+/// `motors` motors; errors name `prefix.doublets[i].key`.
+pub fn read_sequences(
+    tables: &SequenceTables,
+    prefix: &str,
+    motors: usize,
+) -> Result<Vec<Sequence>, AppError> {
+    let list = tables.to_sequences(prefix, motors, DT_S)?;
+    check_sequences(&list, motors)?;
+    Ok(list)
+}
+
 impl LiveSim {
     /// Replaces the list (checked; a refused one keeps the list as it was).
     /// A list being flown stops first.
