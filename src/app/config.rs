@@ -248,6 +248,8 @@ impl LiveConfig {
                 tilt_y_rad: m.tilt_deg[1].to_radians(),
                 spin: m.spin,
                 propeller: prop.clone(),
+                state: crate::physics::MotorState::Working,
+                servo: None,
             });
         }
         let v = Vehicle {

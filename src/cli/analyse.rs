@@ -2,10 +2,11 @@
 //! authority to spare: trim, rank, per-axis authority, ACAI, hover power and
 //! the maximum thrust-to-weight, also with motors out.
 //!
-//! A failed motor (`--motor-out`) is left out of the trim and of ACAI: the
-//! trim is solved on a copy of the vehicle without those motors (the trim
-//! solver has no notion of a failed motor), and its speeds are reported
-//! with 0 rpm for the motors out.
+//! A motor out (`--motor-out`) is failed on a copy of the vehicle, as the
+//! file's own `failed = true` would: the trim spreads the weight over the
+//! working motors (0 rpm for the failed ones) and ACAI leaves it out.
+//! Where the trim solved servo angles (a tricopter's tail), the authority
+//! and ACAI are those of the vehicle at those angles.
 
 use std::path::PathBuf;
 
@@ -14,7 +15,7 @@ use tiltlab::physics::axes::{Axis, PerAxis};
 use tiltlab::physics::control::DEFAULT_MAX_RPM;
 use tiltlab::physics::effectiveness;
 use tiltlab::physics::trim::{rpm_for_static_thrust, trim};
-use tiltlab::physics::{Environment, Vehicle};
+use tiltlab::physics::{Environment, MotorState, Vehicle};
 
 /// `tiltlab analyse`'s arguments.
 #[derive(clap::Args, Debug)]
@@ -51,9 +52,11 @@ pub struct Analysis {
     pub trim_residual_force_n: f64,
     /// Largest moment residual, likewise, N m.
     pub trim_residual_moment_n_m: f64,
-    /// Servo tilts solved by the trim, `[beta_x, beta_y]` deg per motor; null
-    /// while the trim solves speeds only (no servo motors).
+    /// Every motor's `[beta_x, beta_y]` at the trim, deg, where the trim
+    /// solved servo angles; null where it solved speeds only.
     pub solved_tilt_deg: Option<Vec<[f64; 2]>>,
+    /// The hover attitude `[roll, pitch]` the servo trim solved, deg; null otherwise.
+    pub solved_attitude_deg: Option<[f64; 2]>,
     /// Rank of the [Fz; L; M; N] effectiveness of the working motors.
     pub rank: usize,
     /// Per-axis authority at the trim (effectiveness::authority), N m; null without trim.
@@ -118,42 +121,26 @@ pub fn analyse(args: &Args) -> Result<Analysis, String> {
             "--motor-out: motor {bad} does not exist (motors are numbered 1 to {n})"
         ));
     }
-    let working: Vec<bool> = (1..=n).map(|k| !motors_out.contains(&k)).collect();
+    // A motor out is failed on a copy of the vehicle (besides any the file fails or sticks).
     let mut flying = vehicle.clone();
-    flying.motors = vehicle
-        .motors
-        .iter()
-        .zip(&working)
-        .filter(|(_, w)| **w)
-        .map(|(m, _)| m.clone())
-        .collect();
-
+    for k in &motors_out {
+        flying.motors[k - 1].state = MotorState::Failed;
+    }
+    let trimmed = trim(&flying, env).map_err(|e| e.to_string());
+    // ACAI and the authority at the solved servo angles where the trim solved them.
+    if let Ok(t) = &trimmed {
+        flying = t.vehicle(&flying);
+    }
+    let working = vec![true; n];
     let set =
-        acai::attainable_set_of(vehicle, env, args.max_rpm, &working).map_err(|e| e.to_string())?;
-    let index = set.acai(acai::hover_point(vehicle, env));
+        acai::attainable_set_of(&flying, env, args.max_rpm, &working).map_err(|e| e.to_string())?;
+    let index = set.acai(acai::hover_point(&flying, env));
     let weight_n = vehicle.mass_kg * env.gravity_m_s2;
     let lift_n: f64 = set.segments.iter().map(|g| g[0].max(0.0)).sum();
 
-    let trimmed = if flying.motors.is_empty() {
-        Err("every motor is out".to_owned())
-    } else {
-        trim(&flying, env).map_err(|e| e.to_string())
-    };
-    let spread = |values: &[f64]| {
-        let mut it = values.iter();
-        working
-            .iter()
-            .map(|w| {
-                if *w {
-                    it.next().copied().unwrap_or(0.0)
-                } else {
-                    0.0
-                }
-            })
-            .collect::<Vec<f64>>()
-    };
     let (mut trim_rpm, mut trim_thrust_n, mut trim_error) = (None, None, None);
     let (mut authority_n_m, mut hover_power_w, mut uncontrollable) = (None, None, Vec::new());
+    let (mut solved_tilt_deg, mut solved_attitude_deg) = (None, None);
     let (res_f, res_m) = match &trimmed {
         Ok(t) => {
             let a = effectiveness::authority(&flying, env.air_density_kg_m3, &t.rpm, args.max_rpm);
@@ -164,8 +151,12 @@ pub fn analyse(args: &Args) -> Result<Analysis, String> {
                 env.air_density_kg_m3,
                 &t.rpm,
             ));
-            trim_rpm = Some(spread(&t.rpm));
-            trim_thrust_n = Some(spread(&t.thrust_n));
+            trim_rpm = Some(t.rpm.clone());
+            trim_thrust_n = Some(t.thrust_n.clone());
+            if t.solved_servos {
+                solved_tilt_deg = Some(t.tilt_deg.clone());
+                solved_attitude_deg = Some([t.roll_rad.to_degrees(), t.pitch_rad.to_degrees()]);
+            }
             (t.force_residual_n, t.moment_residual_n_m)
         }
         Err(e) => {
@@ -186,6 +177,13 @@ pub fn analyse(args: &Args) -> Result<Analysis, String> {
             index.acai
         )
     };
+    let verdict = if flying.motors.iter().any(|m| m.servo.is_some()) {
+        format!(
+            "{verdict}; thrust only, after Du et al.: what the servos add (a tricopter yaws with its tail servo) is not in this set"
+        )
+    } else {
+        verdict
+    };
     Ok(Analysis {
         scenario: args.scenario.display().to_string(),
         motors: n,
@@ -196,7 +194,8 @@ pub fn analyse(args: &Args) -> Result<Analysis, String> {
         trim_error,
         trim_residual_force_n: res_f,
         trim_residual_moment_n_m: res_m,
-        solved_tilt_deg: None,
+        solved_tilt_deg,
+        solved_attitude_deg,
         rank: index.rank,
         authority_n_m,
         uncontrollable,
@@ -242,7 +241,26 @@ pub fn report(a: &Analysis) -> Vec<String> {
             a.trim_residual_moment_n_m
         )),
     }
-    lines.push("solved tilts: none (the trim solves motor speeds only)".to_owned());
+    match (&a.solved_tilt_deg, &a.solved_attitude_deg) {
+        (Some(t), Some(att)) => {
+            let tilts: Vec<String> = t
+                .iter()
+                .enumerate()
+                .map(|(i, [bx, by])| format!("M{} [{bx:.3}, {by:.3}]", i + 1))
+                .collect();
+            lines.push(format!(
+                "solved tilts (beta_x, beta_y deg): {}",
+                tilts.join(", ")
+            ));
+            lines.push(format!(
+                "solved hover attitude: roll {:.3} deg, pitch {:.3} deg",
+                att[0], att[1]
+            ));
+        }
+        _ => lines.push(
+            "solved tilts: none (no servo to solve; the trim solves motor speeds)".to_owned(),
+        ),
+    }
     lines.push(format!("rank: {} of 4 (thrust, roll, pitch, yaw)", a.rank));
     if let Some(au) = &a.authority_n_m {
         lines.push(format!(

@@ -57,8 +57,9 @@ enum Command {
     },
     /// Print a built-in scenario as TOML (trim plus the paper's deltas).
     Scenario {
-        /// normal, dihedral or vtail.
-        preset: Preset,
+        /// normal, dihedral, vtail (the paper's), or a frame: quad-plus, hexa-x,
+        /// hexa-x-ppnnpn, octo-x, y6, tricopter, hexa-tilted, quad-cg-aft.
+        preset: tiltlab::physics::frames::VehiclePreset,
         /// hover, yaw, pitch, roll or disturbance.
         experiment: Experiment,
     },
@@ -234,6 +235,9 @@ pub fn run(cli: Cli) -> Result<(), String> {
             }
             let sc = tiltlab::formats::scenario::load(&scenario).map_err(|e| e.to_string())?;
             let outcome = csv_out::write_run(&sc, &csv, every)?;
+            for note in &outcome.notes {
+                eprintln!("{}: {note}", scenario.display());
+            }
             if let Some(stop) = outcome.stopped {
                 return Err(format!(
                     "{}: {stop} ({} rows written to {})",
@@ -245,14 +249,14 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Scenario { preset, experiment } => {
-            let sc = experiments::scenario(
+            let sc = experiments::vehicle_scenario(
                 preset,
                 experiment,
                 &tiltlab::formats::propeller_csv::apc_9x45mr(),
-            );
+            )?;
             outln!(
                 "{}{}",
-                scenario_header(&sc),
+                experiments::header_comment(&sc, preset),
                 tiltlab::formats::scenario::ScenarioFile::from_scenario(&sc)
                     .to_toml()
                     .trim_end()
@@ -375,14 +379,6 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
     }
-}
-
-fn scenario_header(sc: &Scenario) -> String {
-    format!(
-        "# Tiltlab built-in scenario `{}`: the paper's Table 1 vehicle with the APC 9x4.5MR table,\n\
-         # base speeds from the computed trim, the paper's deltas on top.\n",
-        sc.name
-    )
 }
 
 /// Parses `START:STOP:STEP` (degrees, inclusive).

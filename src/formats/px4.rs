@@ -213,6 +213,8 @@ pub fn scenario_from_params(text: &str) -> Result<Scenario, FormatError> {
                 tilt_y_rad: by,
                 spin,
                 propeller: prop.clone(),
+                state: Default::default(),
+                servo: None,
             }
         })
         .collect();

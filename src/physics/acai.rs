@@ -364,14 +364,34 @@ fn clip(poly: &[[f64; 2]], a: f64, b: f64, c: f64) -> Vec<[f64; 2]> {
     out
 }
 
-/// The hover point `(m g, 0, 0, 0)` of a vehicle.
+/// The hover point `(m g, 0, 0, 0)` of a vehicle, less what its stuck
+/// motors make at their held speed: what the working motors must supply.
 pub fn hover_point(vehicle: &Vehicle, env: &Environment) -> Control {
-    [vehicle.mass_kg * env.gravity_m_s2, 0.0, 0.0, 0.0]
+    let mut u = [vehicle.mass_kg * env.gravity_m_s2, 0.0, 0.0, 0.0];
+    let rho = env.air_density_kg_m3;
+    for m in &vehicle.motors {
+        if let crate::physics::vehicle::MotorState::Stuck { rpm } = m.state {
+            let held = Rotor {
+                position_body_m: m.position_body_m,
+                thrust_dir_body: m.thrust_dir_body(),
+                spin: m.spin,
+                torque_to_thrust_m: m.propeller.torque_to_thrust_m(rpm),
+                max_thrust_n: 0.0,
+                working: false,
+            };
+            let thrust_n = m.propeller.static_thrust_n(rho, rpm);
+            for (x, g) in u.iter_mut().zip(held.generator()) {
+                *x -= thrust_n * g;
+            }
+        }
+    }
+    u
 }
 
 /// The rotors of `vehicle`: thrust limit = static thrust at `max_rpm`,
 /// torque-to-thrust ratio at the speed where the working motors share the
-/// weight equally; `working[i]` false for a failed motor.
+/// weight equally; `working[i]` false for a motor taken out for the
+/// analysis (a motor failed or stuck in the vehicle is out as well).
 pub fn rotors_of(
     vehicle: &Vehicle,
     env: &Environment,
@@ -392,7 +412,12 @@ pub fn rotors_of(
         ));
     }
     let rho = env.air_density_kg_m3;
-    let n_working = working.iter().filter(|w| **w).count().max(1);
+    let n_working = working
+        .iter()
+        .zip(&vehicle.motors)
+        .filter(|(w, m)| **w && m.state.is_working())
+        .count()
+        .max(1);
     let share_n = vehicle.mass_kg * env.gravity_m_s2 / n_working as f64;
     Ok(vehicle
         .motors
@@ -406,7 +431,7 @@ pub fn rotors_of(
                 spin: m.spin,
                 torque_to_thrust_m: m.propeller.torque_to_thrust_m(hover_rpm),
                 max_thrust_n: m.propeller.static_thrust_n(rho, max_rpm),
-                working: *w,
+                working: *w && m.state.is_working(),
             }
         })
         .collect())

@@ -13,10 +13,15 @@ use crate::physics::axes::{Axis, PerAxis};
 use crate::physics::vehicle::Vehicle;
 
 /// The 6 x N effectiveness matrix (N per N of thrust; N m per N) at speeds `rpm`.
+/// A failed or stuck motor's column is zero: its command moves nothing, so
+/// every allocation built on this matrix spreads the work over the working motors.
 pub fn matrix(vehicle: &Vehicle, rpm: &[f64]) -> DMatrix<f64> {
     let n = vehicle.motors.len();
     let mut a = DMatrix::zeros(6, n);
     for (i, m) in vehicle.motors.iter().enumerate() {
+        if !m.state.is_working() {
+            continue;
+        }
         let k = m
             .propeller
             .torque_to_thrust_m(rpm.get(i).copied().unwrap_or(0.0));

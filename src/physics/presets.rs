@@ -108,6 +108,8 @@ impl Preset {
                 tilt_y_rad: by.to_radians(),
                 spin,
                 propeller: propeller.clone(),
+                state: Default::default(),
+                servo: None,
             })
             .collect();
         Vehicle {

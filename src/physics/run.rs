@@ -10,7 +10,7 @@ use crate::physics::error::ModelError;
 use crate::physics::sequences::{Sequence, SequenceDrive};
 use crate::physics::sim::{Inputs, Simulator, StepRecord};
 use crate::physics::trim::trim;
-use crate::physics::vehicle::{Environment, Vehicle};
+use crate::physics::vehicle::{Environment, MotorState, Vehicle};
 
 /// The most steps one run may take (over 27 hours at 1 ms).
 pub const MAX_STEPS: u64 = 100_000_000;
@@ -63,6 +63,53 @@ pub struct RunSpec {
     pub setpoints: Vec<Pulse<Setpoint>>,
     /// Steps, doublets and chirps on one motor or one axis ([`crate::physics::sequences`]).
     pub sequences: Vec<Sequence>,
+    /// Motors that fail, stick or recover during the run, in any order.
+    pub failures: Vec<FailureEvent>,
+}
+
+/// From `start_s` on, motor `motor` (0-based) is in `state`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FailureEvent {
+    pub start_s: f64,
+    pub motor: usize,
+    pub state: MotorState,
+}
+
+impl FailureEvent {
+    /// The first step it acts on (the same rounding as [`Pulse::active`]).
+    pub fn first_step(&self, dt_s: f64) -> u64 {
+        (self.start_s / dt_s - 1e-9).ceil().max(0.0) as u64
+    }
+
+    /// Checks it against a vehicle of `motors` motors, naming `field`.
+    pub fn validate(&self, field: &str, motors: usize) -> Result<(), ModelError> {
+        crate::physics::error::finite(&format!("{field}.start_s"), self.start_s)?;
+        if self.start_s < 0.0 {
+            return Err(ModelError::invalid(
+                format!("{field}.start_s"),
+                "must not be negative",
+            ));
+        }
+        if self.motor >= motors {
+            return Err(ModelError::invalid(
+                format!("{field}.motor"),
+                format!("must be a motor number 1..{motors}, got {}", self.motor + 1),
+            ));
+        }
+        if let MotorState::Stuck { rpm } = self.state {
+            let r = crate::physics::error::finite(&format!("{field}.stuck_rpm"), rpm)?;
+            if !(0.0..=crate::physics::vehicle::MAX_STUCK_RPM).contains(&r) {
+                return Err(ModelError::invalid(
+                    format!("{field}.stuck_rpm"),
+                    format!(
+                        "must be within 0..{} rpm, got {r}",
+                        crate::physics::vehicle::MAX_STUCK_RPM
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl RunSpec {
@@ -76,6 +123,7 @@ impl RunSpec {
             disturbances: vec![],
             setpoints: vec![],
             sequences: vec![],
+            failures: vec![],
         }
     }
 
@@ -187,6 +235,9 @@ pub struct RunOutcome {
     pub records: u64,
     /// Set when the run stopped early (divergence); the records up to then stand.
     pub stopped: Option<ModelError>,
+    /// What happened on the way that a reader should know: a motor failed
+    /// and whether the controller could spread its work over the others.
+    pub notes: Vec<String>,
 }
 
 impl Scenario {
@@ -195,6 +246,25 @@ impl Scenario {
         match &self.run.base_rpm {
             BaseRpm::Values(v) => Ok(v.clone()),
             BaseRpm::Trim => Ok(trim(&self.vehicle, &self.environment)?.rpm),
+        }
+    }
+
+    /// What is flown: the vehicle, the initial state and the base speeds.
+    /// From a trim that solved servo angles and a hover attitude, the
+    /// vehicle carries those angles and the initial state that roll and
+    /// pitch (its heading kept).
+    pub fn trimmed(&self) -> Result<(Vehicle, State, Vec<f64>), ModelError> {
+        match &self.run.base_rpm {
+            BaseRpm::Values(v) => Ok((self.vehicle.clone(), self.initial, v.clone())),
+            BaseRpm::Trim => {
+                let t = trim(&self.vehicle, &self.environment)?;
+                let mut initial = self.initial;
+                if t.solved_servos {
+                    let yaw = crate::physics::dynamics::euler_from_quat(initial.nav_from_body).yaw;
+                    initial.nav_from_body = t.attitude(yaw);
+                }
+                Ok((t.vehicle(&self.vehicle), initial, t.rpm))
+            }
         }
     }
 
@@ -211,34 +281,48 @@ impl Scenario {
         mut sink: impl FnMut(&StepRecord) -> Result<(), E>,
     ) -> Result<RunOutcome, E> {
         let every = every.max(1);
-        let base = self.base_rpm()?;
+        for (i, f) in self.run.failures.iter().enumerate() {
+            f.validate(&format!("run.failures[{i}]"), self.vehicle.motors.len())?;
+        }
+        let (vehicle, initial, base) = self.trimmed()?;
         let drive = self
             .run
-            .sequence_drive(&self.vehicle, &self.environment, &base)?;
+            .sequence_drive(&vehicle, &self.environment, &base)?;
         let drive = drive.as_ref();
-        let mut sim = Simulator::new(self.vehicle.clone(), self.environment, self.run.dt_s)?;
+        let mut sim = Simulator::new(vehicle.clone(), self.environment, self.run.dt_s)?;
         let mut controller = match &self.controller {
-            Some(g) => Some(Controller::new(
-                &self.vehicle,
-                &self.environment,
-                g.clone(),
-            )?),
+            Some(g) => Some(Controller::new(&vehicle, &self.environment, g.clone())?),
             None => None,
         };
         if let Some(c) = &mut controller {
-            c.reset(&self.initial);
+            c.reset(&initial);
         }
-        sim.reset(self.initial, &base);
+        sim.reset(initial, &base);
         let n_steps = self.run.step_count();
         let mut inputs = Inputs::default();
         let mut record = StepRecord {
             t_s: 0.0,
-            state: self.initial,
+            state: initial,
             motors: Vec::new(),
         };
         let mut written = 0;
         let mut stopped = None;
+        let mut notes = Vec::new();
+        let mut failures: Vec<(u64, FailureEvent)> = self
+            .run
+            .failures
+            .iter()
+            .map(|f| (f.first_step(self.run.dt_s), *f))
+            .collect();
+        // Stable: events on the same step apply in file order.
+        failures.sort_by_key(|(k, _)| *k);
+        let mut next_failure = 0;
         for k in 0..=n_steps {
+            while next_failure < failures.len() && failures[next_failure].0 <= k {
+                let (_, f) = failures[next_failure];
+                next_failure += 1;
+                notes.push(self.apply_failure(&f, k, &mut sim, controller.as_mut())?);
+            }
             match &mut controller {
                 None => self
                     .run
@@ -273,7 +357,42 @@ impl Scenario {
             base_rpm: base,
             records: written,
             stopped,
+            notes,
         })
+    }
+
+    /// Puts motor `f.motor` in its new state at step `k` and, under the
+    /// controller, spreads the work over the motors still working (as PX4
+    /// does on a motor failure). Returns what happened, in words.
+    fn apply_failure(
+        &self,
+        f: &FailureEvent,
+        k: u64,
+        sim: &mut Simulator,
+        controller: Option<&mut Controller>,
+    ) -> Result<String, ModelError> {
+        let mut v = sim.vehicle().clone();
+        v.motors[f.motor].state = f.state;
+        sim.set_vehicle(v.clone())?;
+        let what = match f.state {
+            MotorState::Working => "works again".to_owned(),
+            MotorState::Failed => "failed".to_owned(),
+            MotorState::Stuck { rpm } => format!("stuck at {rpm} rpm"),
+        };
+        let mut note = format!(
+            "t = {:.3} s: motor {} {what}",
+            k as f64 * self.run.dt_s,
+            f.motor + 1
+        );
+        if let Some(c) = controller {
+            match c.reallocate(&v, &self.environment) {
+                Ok(()) => note.push_str("; the controller now allocates over the working motors"),
+                Err(e) => note.push_str(&format!(
+                    "; the controller cannot hold the attitude without it ({e}) and keeps its old allocation"
+                )),
+            }
+        }
+        Ok(note)
     }
 
     /// Runs and collects every `every`-th record.

@@ -127,8 +127,13 @@ impl Simulator {
     pub fn reset(&mut self, state: State, motor_rpm: &[f64]) {
         self.state = state;
         self.step_index = 0;
-        for (dst, src) in self.motor_rpm.iter_mut().zip(motor_rpm) {
-            *dst = *src;
+        for ((dst, src), m) in self
+            .motor_rpm
+            .iter_mut()
+            .zip(motor_rpm)
+            .zip(&self.vehicle.motors)
+        {
+            *dst = m.state.speed_rpm(*src);
         }
     }
 
@@ -168,7 +173,14 @@ impl Simulator {
         }
         let tau = self.vehicle.options.motor_time_constant_s;
         if tau <= 0.0 {
-            self.motor_rpm.copy_from_slice(&inputs.rpm[..n]);
+            for ((rpm, cmd), m) in self
+                .motor_rpm
+                .iter_mut()
+                .zip(&inputs.rpm)
+                .zip(&self.vehicle.motors)
+            {
+                *rpm = m.state.speed_rpm(*cmd);
+            }
         }
         self.model.hold(
             &self.motor_rpm,
@@ -224,8 +236,13 @@ impl Simulator {
         let tau = self.vehicle.options.motor_time_constant_s;
         if tau > 0.0 {
             let a = (-dt / tau).exp();
-            for (rpm, cmd) in self.motor_rpm.iter_mut().zip(&inputs.rpm) {
-                let cmd = cmd.max(0.0);
+            for ((rpm, cmd), m) in self
+                .motor_rpm
+                .iter_mut()
+                .zip(&inputs.rpm)
+                .zip(&self.vehicle.motors)
+            {
+                let cmd = m.state.speed_rpm(*cmd).max(0.0);
                 *rpm = cmd + (*rpm - cmd) * a;
             }
         }

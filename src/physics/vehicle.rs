@@ -68,6 +68,61 @@ pub struct Motor {
     pub spin: Spin,
     /// The propeller it turns.
     pub propeller: Propeller,
+    /// Working, failed (speed 0) or stuck (held at a speed).
+    pub state: MotorState,
+    /// The tilt angle a servo sets, which trim may solve; None: fixed tilts.
+    pub servo: Option<Servo>,
+}
+
+/// The tilt angle a servo moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Servo {
+    /// `beta_x`: leans the thrust sideways (a tricopter's tail).
+    BetaX,
+    /// `beta_y`: leans the thrust forward and back.
+    BetaY,
+}
+
+impl Named for Servo {
+    const WHAT: &'static str = "servo";
+    const ALL: &'static [Self] = &[Servo::BetaX, Servo::BetaY];
+
+    fn key(self) -> &'static str {
+        match self {
+            Servo::BetaX => "beta_x",
+            Servo::BetaY => "beta_y",
+        }
+    }
+}
+
+named_impls!(Servo);
+
+/// What a motor does with its speed command.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum MotorState {
+    /// Follows its command.
+    #[default]
+    Working,
+    /// Stopped: speed 0 whatever the command, so no thrust and no torque.
+    Failed,
+    /// Held at this speed (rpm) whatever the command.
+    Stuck { rpm: f64 },
+}
+
+impl MotorState {
+    /// The speed the motor is driven at for a command of `command_rpm`.
+    pub fn speed_rpm(self, command_rpm: f64) -> f64 {
+        match self {
+            MotorState::Working => command_rpm,
+            MotorState::Failed => 0.0,
+            MotorState::Stuck { rpm } => rpm,
+        }
+    }
+
+    /// Whether the command reaches the motor (a controller can use it).
+    pub fn is_working(self) -> bool {
+        self == MotorState::Working
+    }
 }
 
 impl Motor {
@@ -139,10 +194,18 @@ pub struct Vehicle {
     pub options: Options,
 }
 
+/// The highest speed a stuck motor may be held at, rpm.
+pub const MAX_STUCK_RPM: f64 = 100_000.0;
+
 /// The most motors a vehicle may have; far above any real frame, it bounds work per step.
 pub const MAX_MOTORS: usize = 64;
 
 impl Vehicle {
+    /// Whether each motor takes its command (not failed, not stuck).
+    pub fn working(&self) -> Vec<bool> {
+        self.motors.iter().map(|m| m.state.is_working()).collect()
+    }
+
     /// Checks every field, naming the first bad one with its scenario key path.
     pub fn validate(&self) -> Result<(), ModelError> {
         positive("vehicle.mass_kg", self.mass_kg)?;
@@ -191,6 +254,15 @@ impl Vehicle {
                 &format!("motors[{i}].propeller.diameter_m"),
                 m.propeller.diameter_m,
             )?;
+            if let MotorState::Stuck { rpm } = m.state {
+                let r = finite(&format!("motors[{i}].stuck_rpm"), rpm)?;
+                if !(0.0..=MAX_STUCK_RPM).contains(&r) {
+                    return Err(ModelError::invalid(
+                        format!("motors[{i}].stuck_rpm"),
+                        format!("must be within 0..{MAX_STUCK_RPM} rpm, got {r}"),
+                    ));
+                }
+            }
         }
         let o = &self.options;
         for (name, v) in [

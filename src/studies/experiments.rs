@@ -11,6 +11,7 @@ use crate::physics::names::{named_impls, Named};
 use crate::physics::Axis;
 
 use crate::physics::dynamics::State;
+use crate::physics::frames::VehiclePreset;
 use crate::physics::presets::{Preset, VTAIL_YAW_MASS_KG};
 use crate::physics::propeller::Propeller;
 use crate::physics::run::{BaseRpm, Disturbance, Pulse, RunSpec, Scenario};
@@ -168,7 +169,52 @@ pub fn scenario(preset: Preset, experiment: Experiment, propeller: &Propeller) -
             disturbances,
             setpoints: vec![],
             sequences: vec![],
+            failures: vec![],
         },
+    }
+}
+
+/// The scenario of `experiment` on any built-in vehicle, from trim. The
+/// paper's presets get [`scenario`]; a frame gets hover and the disturbance
+/// (a torque, which means the same on any frame), and the paper's rpm
+/// pulses only where its motors are in the paper's order
+/// ([`crate::physics::frames::Frame::has_paper_layout`]). Errors say which experiments it takes.
+pub fn vehicle_scenario(
+    preset: VehiclePreset,
+    experiment: Experiment,
+    propeller: &Propeller,
+) -> Result<Scenario, String> {
+    let frame = match preset {
+        VehiclePreset::Paper(p) => return Ok(scenario(p, experiment, propeller)),
+        VehiclePreset::Frame(f) => f,
+    };
+    if experiment.delta_rpm().is_some() && !frame.has_paper_layout() {
+        return Err(format!(
+            "{experiment}: the paper's rpm pulses name motors M1..M4 in the paper's order, \
+             which {frame} does not have; use hover or disturbance"
+        ));
+    }
+    let mut sc = scenario(Preset::Normal, experiment, propeller);
+    sc.vehicle = frame.vehicle(propeller);
+    sc.name = format!("{}-{}", frame, experiment.key());
+    Ok(sc)
+}
+
+/// The comment a written built-in scenario starts with: what vehicle it is.
+pub fn header_comment(sc: &Scenario, preset: VehiclePreset) -> String {
+    match preset {
+        VehiclePreset::Paper(_) => format!(
+            "# Tiltlab built-in scenario `{}`: the paper's Table 1 vehicle with the APC 9x4.5MR table,\n\
+             # base speeds from the computed trim, the paper's deltas on top.\n",
+            sc.name
+        ),
+        VehiclePreset::Frame(f) => format!(
+            "# Tiltlab built-in scenario `{}`: {} ({}),\n\
+             # 0.3 kg per motor, the APC 9x4.5MR table, base speeds from the computed trim.\n",
+            sc.name,
+            f.label(),
+            f.describe()
+        ),
     }
 }
 

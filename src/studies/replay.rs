@@ -375,6 +375,7 @@ pub fn example() -> Result<Example, ModelError> {
             disturbances: vec![],
             setpoints: vec![],
             sequences: vec![],
+            failures: vec![],
         },
     };
     let fly = |truth: &Corrections| -> Result<FlightLog, ModelError> {

@@ -180,3 +180,73 @@ fn bad_input_is_an_error_naming_the_field() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+/// `tiltlab scenario KEY hover`, written to a file.
+fn builtin(key: &str) -> std::path::PathBuf {
+    let out = bin().args(["scenario", key, "hover"]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{key}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let file = tmp(&format!("{key}-hover.toml"));
+    std::fs::write(&file, &out.stdout).unwrap();
+    file
+}
+
+#[test]
+fn every_built_in_frame_trims_and_has_an_acai_and_the_tricopter_reports_its_tail() {
+    for key in [
+        "quad-plus",
+        "hexa-x",
+        "hexa-x-ppnnpn",
+        "octo-x",
+        "y6",
+        "tricopter",
+        "hexa-tilted",
+        "quad-cg-aft",
+    ] {
+        let file = builtin(key);
+        let a = analyse(&[file.to_str().unwrap()]);
+        assert!(a["trim_rpm"].is_array(), "{key}: {a}");
+        assert!(a["acai"].as_f64().unwrap().is_finite(), "{key}");
+        assert!(a["thrust_to_weight"].as_f64().unwrap() > 2.0, "{key}: {a}");
+        if key == "tricopter" {
+            let tail = a["solved_tilt_deg"][1][0].as_f64().unwrap();
+            assert!(tail.abs() > 0.5 && tail.abs() < 10.0, "{a}");
+            assert!(
+                a["solved_attitude_deg"][0].as_f64().unwrap().abs() > 0.1,
+                "{a}"
+            );
+            assert!(a["verdict"].as_str().unwrap().contains("servo"), "{a}");
+        } else {
+            assert!(a["solved_tilt_deg"].is_null(), "{key}");
+            assert_eq!(a["controllable"], true, "{key}: {a}");
+        }
+    }
+    // Hexa X: no single motor may go (Du et al.); PPNNPN survives motor 1.
+    let hexa = builtin("hexa-x");
+    let a = analyse(&[hexa.to_str().unwrap(), "--motor-out", "1"]);
+    assert_eq!(a["controllable"], false, "{a}");
+    let pp = builtin("hexa-x-ppnnpn");
+    let a = analyse(&[pp.to_str().unwrap(), "--motor-out", "1"]);
+    assert_eq!(a["controllable"], true, "{a}");
+    assert_eq!(a["trim_rpm"][0], 0.0, "{a}");
+}
+
+#[test]
+fn the_paper_manoeuvres_are_refused_on_frames_without_the_paper_order() {
+    let out = bin().args(["scenario", "hexa-x", "yaw"]).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("yaw") && err.contains("hover or disturbance"),
+        "{err}"
+    );
+    // The CG-aft quad keeps the paper's motor order: its pitch pulse means what it says.
+    let out = bin()
+        .args(["scenario", "quad-cg-aft", "pitch"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+}

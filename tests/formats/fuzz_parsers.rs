@@ -19,6 +19,8 @@ use tiltlab::studies::replay::{self, Corrections};
 const SCENARIO: &str = include_str!("../../scenarios/issue_example.toml");
 const CONTROLLED: &str = include_str!("../../scenarios/vtail_controlled.toml");
 const SEQUENCES: &str = include_str!("../../scenarios/vtail_sequences.toml");
+const HEXA_FAILURE: &str = include_str!("../../scenarios/hexa_motor_failure.toml");
+const TRICOPTER: &str = include_str!("../../scenarios/tricopter.toml");
 const BENCH: &str = include_str!("../../assets/validation/bench.csv");
 const VALIDATION_SCENARIO: &str = include_str!("../../assets/validation/vtail.toml");
 
@@ -195,6 +197,18 @@ proptest! {
         let keys = ["axis = \"yaw\"", "motor = 4", "axis = \"thrust\"", "start_hz = 1.0"];
         let (key, _) = keys[w].split_once(" = ").unwrap();
         scenario(&SEQUENCES.replacen(keys[w], &format!("{key} = {word}"), 1));
+    }
+
+    #[test]
+    fn failure_and_servo_scenarios_with_hostile_numbers_and_words(k in 0usize..60, v in proptest::sample::select(NASTY), w in 0usize..5, word in proptest::sample::select(&["\"beta_z\"", "\"\"", "-1", "1e300", "[1]", "true", "nan", "0", "7"][..])) {
+        scenario(&swap_number(HEXA_FAILURE, k, v));
+        scenario(&swap_number(TRICOPTER, k, v));
+        // One of the new keys' values replaced by a hostile word.
+        let keys = [(HEXA_FAILURE, "motor = 1"), (HEXA_FAILURE, "failed = true"), (TRICOPTER, "\nservo = \"beta_x\""), (TRICOPTER, "stuck_rpm = 5200.0"), (TRICOPTER, "motor = 3")];
+        let (text, line) = keys[w];
+        let (key, _) = line.split_once(" = ").unwrap();
+        assert!(text.contains(line));
+        scenario(&text.replacen(line, &format!("{key} = {word}"), 1));
     }
 
     #[test]

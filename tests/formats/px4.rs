@@ -79,6 +79,8 @@ proptest! {
             tilt_y_rad: by.to_radians(),
             spin: if cw { Spin::Cw } else { Spin::Ccw },
             propeller: prop.clone(),
+            state: Default::default(),
+            servo: None,
         }).collect();
         check(&v);
     }

@@ -356,3 +356,79 @@ fn sequence_keys_are_checked_by_name() {
         "run.steps[0].delta_rpm",
     );
 }
+
+const HEXA_FAILURE: &str = include_str!("../../scenarios/hexa_motor_failure.toml");
+const TRICOPTER: &str = include_str!("../../scenarios/tricopter.toml");
+
+#[test]
+fn failure_servo_and_stuck_keys_read_and_write_back() {
+    use tiltlab::physics::{MotorState, Servo};
+    let sc = parse(HEXA_FAILURE).unwrap();
+    assert_eq!(sc.vehicle.motors.len(), 6);
+    assert_eq!(sc.run.failures.len(), 1);
+    let f = sc.run.failures[0];
+    // `motor = 1` in the file is the first motor.
+    assert_eq!((f.start_s, f.motor, f.state), (2.0, 0, MotorState::Failed));
+    let back = parse(&ScenarioFile::from_scenario(&sc).to_toml()).unwrap();
+    assert_eq!(back.run, sc.run);
+
+    let tri = parse(TRICOPTER).unwrap();
+    assert_eq!(tri.vehicle.motors[1].servo, Some(Servo::BetaX));
+    assert_eq!(tri.run.failures[0].state, MotorState::Stuck { rpm: 5200.0 });
+    let back = parse(&ScenarioFile::from_scenario(&tri).to_toml()).unwrap();
+    assert_eq!(back.vehicle, tri.vehicle);
+    assert_eq!(back.run, tri.run);
+
+    // Failed and stuck from the start, on the motors.
+    let text = HEXA_FAILURE.replacen("spin = \"cw\"", "spin = \"cw\"\nfailed = true", 1);
+    let text = text.replacen("spin = \"ccw\"", "spin = \"ccw\"\nstuck_rpm = 4000.0", 1);
+    let sc = parse(&text).unwrap();
+    assert_eq!(
+        sc.vehicle.motors[0].state,
+        MotorState::Stuck { rpm: 4000.0 }
+    );
+    assert_eq!(sc.vehicle.motors[2].state, MotorState::Failed);
+    let back = parse(&ScenarioFile::from_scenario(&sc).to_toml()).unwrap();
+    assert_eq!(back.vehicle, sc.vehicle);
+}
+
+#[test]
+fn failure_servo_and_stuck_keys_are_checked_by_name() {
+    let sub = |text: &str, from: &str, to: &str| {
+        assert!(text.contains(from), "{from}");
+        text.replacen(from, to, 1)
+    };
+    let h = HEXA_FAILURE;
+    rejected(&sub(h, "motor = 1", "motor = 7"), "run.failures[0].motor");
+    rejected(&sub(h, "motor = 1", "motor = 0"), "run.failures[0].motor");
+    rejected(&sub(h, "failed = true", ""), "run.failures[0]");
+    rejected(
+        &sub(h, "failed = true", "failed = true\nstuck_rpm = 10.0"),
+        "run.failures[0].stuck_rpm",
+    );
+    rejected(
+        &sub(h, "start_s = 2.0", "start_s = -1.0"),
+        "run.failures[0].start_s",
+    );
+    rejected(
+        &sub(h, "failed = true", "failed = \"yes\""),
+        "run.failures[0].failed",
+    );
+    let t = TRICOPTER;
+    rejected(
+        &sub(t, "stuck_rpm = 5200.0", "stuck_rpm = -5.0"),
+        "run.failures[0].stuck_rpm",
+    );
+    rejected(
+        &sub(t, "stuck_rpm = 5200.0", "stuck_rpm = nan"),
+        "run.failures[0].stuck_rpm",
+    );
+    // (At a line start: the file's comment names the key too.)
+    let servo = "\nservo = \"beta_x\"";
+    rejected(&sub(t, servo, "\nservo = \"gamma\""), "motors[1].servo");
+    rejected(
+        &sub(t, servo, "\nfailed = true\nstuck_rpm = 3.0"),
+        "motors[1].stuck_rpm",
+    );
+    rejected(&sub(t, servo, "\nstuck_rpm = 1e9"), "motors[1].stuck_rpm");
+}

@@ -41,6 +41,7 @@ pub fn scenario(
             disturbances: vec![],
             setpoints: vec![],
             sequences: vec![],
+            failures: vec![],
         },
     }
 }

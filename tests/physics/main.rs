@@ -8,6 +8,8 @@ mod acai;
 mod angular_momentum;
 mod controller;
 mod effectiveness;
+mod failures;
+mod frames;
 mod layers;
 mod long_run;
 mod mirror_symmetry;

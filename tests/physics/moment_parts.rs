@@ -193,6 +193,8 @@ prop_compose! {
             tilt_y_rad: by.to_radians(),
             spin: spin_of(cw),
             propeller: constant_prop(),
+            state: Default::default(),
+            servo: None,
         }
     }
 }

@@ -112,6 +112,7 @@ impl ValidationPanel {
                 disturbances: vec![],
                 setpoints: vec![],
                 sequences: vec![],
+                failures: vec![],
             },
         };
         let corrections = Corrections {

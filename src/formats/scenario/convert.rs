@@ -6,17 +6,16 @@ use std::path::Path;
 use glam::DVec3;
 
 use super::*;
-use crate::formats::per3::parse_per3;
-use crate::formats::propeller_csv;
 use crate::formats::FormatError;
 use crate::physics::control::Setpoint;
 use crate::physics::dynamics::{quat_from_euler, State};
 use crate::physics::error::finite;
-use crate::physics::propeller::{Propeller, PropellerKind};
-use crate::physics::run::{BaseRpm, Disturbance, Pulse, RunSpec, Scenario, MAX_STEPS};
-use crate::physics::vehicle::{Environment, Motor, Vehicle};
+use crate::physics::run::{
+    BaseRpm, Disturbance, FailureEvent, Pulse, RunSpec, Scenario, MAX_STEPS,
+};
+use crate::physics::vehicle::{Environment, Motor, MotorState, Vehicle};
 
-fn invalid(field: impl Into<String>, message: impl Into<String>) -> FormatError {
+pub(super) fn invalid(field: impl Into<String>, message: impl Into<String>) -> FormatError {
     FormatError::key(field, message)
 }
 
@@ -33,109 +32,6 @@ fn non_negative(field: &str, v: f64) -> Result<f64, FormatError> {
         return Err(invalid(field, format!("must not be negative, got {v}")));
     }
     Ok(v)
-}
-
-/// Reads a propeller section. `base_dir` resolves `file` (None: files not allowed, as on the web).
-pub fn propeller_from_file(
-    p: &PropellerFile,
-    field: &str,
-    base_dir: Option<&Path>,
-) -> Result<Propeller, FormatError> {
-    let given = [
-        p.data.is_some(),
-        p.file.is_some(),
-        p.ct.is_some() || p.cp.is_some(),
-    ];
-    if given.iter().filter(|g| **g).count() != 1 {
-        return Err(invalid(
-            field,
-            "give exactly one of `data` (a shipped table), `file` (a PER3 or CSV table), or `ct` and `cp`",
-        ));
-    }
-    if let Some(d) = p.diameter_m {
-        crate::physics::error::positive(&format!("{field}.diameter_m"), d)?;
-    }
-    if let Some(key) = &p.data {
-        // A library table (`apc-SIZE`); its diameter is the name's inches unless given.
-        let mut prop = crate::formats::propeller_library::get(key).map_err(|e| FormatError {
-            key: Some(format!("{field}.data")),
-            ..e
-        })?;
-        prop.diameter_m = p.diameter_m.unwrap_or(prop.diameter_m);
-        return Ok(prop);
-    }
-    if let Some(path) = &p.file {
-        let Some(dir) = base_dir else {
-            return Err(invalid(
-                format!("{field}.file"),
-                "files cannot be read here; use `data` or `ct`/`cp`",
-            ));
-        };
-        let diameter_m = p
-            .diameter_m
-            .ok_or_else(|| invalid(format!("{field}.diameter_m"), "required with `file`"))?;
-        let full = dir.join(path);
-        let bytes = std::fs::read(&full).map_err(|e| {
-            invalid(
-                format!("{field}.file"),
-                format!("cannot read {}: {e}", full.display()),
-            )
-        })?;
-        let source = full.display().to_string();
-        let table = if path.to_ascii_lowercase().ends_with(".csv") {
-            let text = std::str::from_utf8(&bytes).map_err(|_| {
-                invalid(
-                    format!("{field}.file"),
-                    format!("{source}: not valid UTF-8"),
-                )
-            })?;
-            propeller_csv::read(text, &source)?
-        } else {
-            parse_per3(&bytes, &source)?
-        };
-        return Ok(Propeller {
-            name: path.clone(),
-            diameter_m,
-            kind: PropellerKind::Table(std::sync::Arc::new(table)),
-        });
-    }
-    let ct =
-        p.ct.ok_or_else(|| invalid(format!("{field}.ct"), "required with `cp`"))?;
-    let cp =
-        p.cp.ok_or_else(|| invalid(format!("{field}.cp"), "required with `ct`"))?;
-    let diameter_m = p
-        .diameter_m
-        .ok_or_else(|| invalid(format!("{field}.diameter_m"), "required with `ct` and `cp`"))?;
-    for (k, v) in [("ct", ct), ("cp", cp)] {
-        crate::physics::error::positive(&format!("{field}.{k}"), v)?;
-    }
-    Ok(Propeller::constant(diameter_m, ct, cp)?)
-}
-
-/// The file form of a propeller.
-pub fn propeller_to_file(p: &Propeller) -> PropellerFile {
-    match &p.kind {
-        PropellerKind::Constant { ct, cp } => PropellerFile {
-            diameter_m: Some(p.diameter_m),
-            ct: Some(*ct),
-            cp: Some(*cp),
-            ..Default::default()
-        },
-        // Exact on purpose: the diameter is left out only when it is the table's
-        // own, bit for bit, so that reading the file back gives the same value.
-        PropellerKind::Table(_) => match crate::formats::propeller_library::entry(&p.name) {
-            Some(e) => PropellerFile {
-                data: Some(p.name.clone()),
-                diameter_m: (p.diameter_m != e.diameter_m).then_some(p.diameter_m),
-                ..Default::default()
-            },
-            None => PropellerFile {
-                file: Some(p.name.clone()),
-                diameter_m: Some(p.diameter_m),
-                ..Default::default()
-            },
-        },
-    }
 }
 
 impl ScenarioFile {
@@ -165,12 +61,25 @@ impl ScenarioFile {
             for (k, t) in m.tilt_deg.iter().enumerate() {
                 finite(&format!("motors[{i}].tilt_deg[{k}]"), *t)?;
             }
+            let state = match (m.failed, m.stuck_rpm) {
+                (false, None) => MotorState::Working,
+                (true, None) => MotorState::Failed,
+                (false, Some(rpm)) => MotorState::Stuck { rpm },
+                (true, Some(_)) => {
+                    return Err(invalid(
+                        format!("motors[{i}].stuck_rpm"),
+                        "a motor is failed or stuck, not both (remove failed or stuck_rpm)",
+                    ))
+                }
+            };
             motors.push(Motor {
                 position_body_m: vec3(&format!("motors[{i}].position_m"), m.position_m)?,
                 tilt_x_rad: m.tilt_deg[0].to_radians(),
                 tilt_y_rad: m.tilt_deg[1].to_radians(),
                 spin: m.spin,
                 propeller,
+                state,
+                servo: m.servo,
             });
         }
         let vehicle = Vehicle {
@@ -373,7 +282,43 @@ impl ScenarioFile {
                 },
             });
         }
+        let mut failures = Vec::new();
+        for (i, f) in r.failures.iter().enumerate() {
+            let field = format!("run.failures[{i}]");
+            non_negative(&format!("{field}.start_s"), f.start_s)?;
+            if f.motor == 0 || f.motor > n {
+                return Err(invalid(
+                    format!("{field}.motor"),
+                    format!("must be a motor number 1..{n} (1-based), got {}", f.motor),
+                ));
+            }
+            let state = match (f.failed, f.stuck_rpm) {
+                (Some(true), None) => MotorState::Failed,
+                (Some(false), None) => MotorState::Working,
+                (None, Some(rpm)) => MotorState::Stuck { rpm },
+                (None, None) => {
+                    return Err(invalid(
+                        field,
+                        "needs failed = true, failed = false (working again) or stuck_rpm",
+                    ))
+                }
+                (Some(_), Some(_)) => {
+                    return Err(invalid(
+                        format!("{field}.stuck_rpm"),
+                        "give failed or stuck_rpm, not both",
+                    ))
+                }
+            };
+            let event = FailureEvent {
+                start_s: f.start_s,
+                motor: f.motor - 1,
+                state,
+            };
+            event.validate(&field, n)?;
+            failures.push(event);
+        }
         Ok(RunSpec {
+            failures,
             duration_s: r.duration_s,
             dt_s: r.dt_s,
             base_rpm,
@@ -405,6 +350,12 @@ impl ScenarioFile {
                     tilt_deg: m.tilt_deg(),
                     spin: m.spin,
                     propeller: (p != default_prop).then_some(p),
+                    servo: m.servo,
+                    failed: m.state == MotorState::Failed,
+                    stuck_rpm: match m.state {
+                        MotorState::Stuck { rpm } => Some(rpm),
+                        _ => None,
+                    },
                 }
             })
             .collect();
@@ -483,6 +434,24 @@ impl ScenarioFile {
                         pitch_rate_deg_s: p.value.pitch_rate_rad_s.to_degrees(),
                         yaw_rate_deg_s: p.value.yaw_rate_rad_s.to_degrees(),
                         climb_m_s: p.value.climb_m_s,
+                    })
+                    .collect(),
+                failures: sc
+                    .run
+                    .failures
+                    .iter()
+                    .map(|f| FailureFile {
+                        start_s: f.start_s,
+                        motor: f.motor + 1,
+                        failed: match f.state {
+                            MotorState::Working => Some(false),
+                            MotorState::Failed => Some(true),
+                            MotorState::Stuck { .. } => None,
+                        },
+                        stuck_rpm: match f.state {
+                            MotorState::Stuck { rpm } => Some(rpm),
+                            _ => None,
+                        },
                     })
                     .collect(),
             },

@@ -13,8 +13,9 @@ use crate::physics::run::Scenario;
 use crate::physics::vehicle::{Options, Spin};
 
 mod convert;
+mod propeller;
 mod sequences;
-pub use convert::{propeller_from_file, propeller_to_file};
+pub use propeller::{propeller_from_file, propeller_to_file};
 pub use sequences::{SequenceFile, SequenceTables, Table, MAX_SEQUENCES};
 
 /// A `[[run.steps]]` row (see [`SequenceFile`]).
@@ -106,6 +107,29 @@ pub struct MotorFile {
     pub spin: Spin,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub propeller: Option<PropellerFile>,
+    /// The tilt angle a servo sets (`"beta_x"` or `"beta_y"`): trim solves it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo: Option<crate::physics::vehicle::Servo>,
+    /// Failed from the start: speed 0, no thrust, no torque.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub failed: bool,
+    /// Stuck from the start at this speed, rpm, whatever the command.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stuck_rpm: Option<f64>,
+}
+
+/// A timed motor failure under `[[run.failures]]`: from `start_s` motor
+/// `motor` (1-based) is failed (`failed = true`), working again
+/// (`failed = false`) or stuck (`stuck_rpm = 5200`).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FailureFile {
+    pub start_s: f64,
+    pub motor: usize,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failed: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stuck_rpm: Option<f64>,
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
@@ -148,6 +172,9 @@ pub struct RunFile {
     /// Controller setpoints (only with a `[controller]` table); overlapping ones add.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub setpoints: Vec<SetpointFile>,
+    /// Motors that fail, stick or recover during the run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub failures: Vec<FailureFile>,
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]

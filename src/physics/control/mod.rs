@@ -123,7 +123,7 @@ impl Controller {
             if !ok {
                 return Err(ModelError::invalid(
                     "controller",
-                    format!("the motors cannot make a {name} moment on its own (effectiveness rank below 4); change tilts, positions or spins"),
+                    format!("the {} motors cannot make a {name} moment on its own (effectiveness rank below 4); change tilts, positions or spins", if vehicle.working().iter().all(|w| *w) { "" } else { "working " }),
                 ));
             }
         }
@@ -132,7 +132,9 @@ impl Controller {
             .iter()
             .map(|m| m.propeller.static_thrust_n(rho, gains.max_rpm))
             .collect();
-        if let Some(i) = (0..n).find(|&i| t.thrust_n[i] > max_thrust_n[i]) {
+        if let Some(i) = (0..n)
+            .find(|&i| vehicle.motors[i].state.is_working() && t.thrust_n[i] > max_thrust_n[i])
+        {
             return Err(ModelError::invalid(
                 "controller.max_rpm",
                 format!(
@@ -143,8 +145,16 @@ impl Controller {
                 ),
             ));
         }
+        // A failed or stuck motor's row is exactly zero (the pseudo-inverse
+        // leaves rounding there, which would read as a motor at its limit).
         let alloc = (0..n)
-            .map(|i| [pinv[(i, 1)], pinv[(i, 2)], pinv[(i, 3)]])
+            .map(|i| {
+                if vehicle.motors[i].state.is_working() {
+                    [pinv[(i, 1)], pinv[(i, 2)], pinv[(i, 3)]]
+                } else {
+                    [0.0; 3]
+                }
+            })
             .collect();
         Ok(Self {
             mass_kg: vehicle.mass_kg,
@@ -163,6 +173,22 @@ impl Controller {
             rpm: t.rpm,
             gains,
         })
+    }
+
+    /// Rebuilds the trim and allocation for `vehicle` (a motor failed,
+    /// stuck or came back), keeping the integrators and the heading held.
+    /// On an error nothing changes.
+    pub fn reallocate(&mut self, vehicle: &Vehicle, env: &Environment) -> Result<(), ModelError> {
+        let fresh = Self::new(vehicle, env, self.gains.clone())?;
+        *self = Self {
+            rate_integral: self.rate_integral,
+            climb_integral: self.climb_integral,
+            heading_rad: self.heading_rad,
+            last_rate: self.last_rate,
+            status: self.status,
+            ..fresh
+        };
+        Ok(())
     }
 
     pub fn gains(&self) -> &Gains {
