@@ -5,35 +5,81 @@
 use serde::{Deserialize, Serialize};
 
 use crate::app::error::AppError;
-use crate::physics::presets::{
-    Preset, ARM_M, INERTIA_KG_M2, MASS_KG, MOTOR_LAYOUT, ROTOR_INERTIA_KG_M2,
+use crate::app::wire::preset_or_custom;
+use crate::physics::frames::VehiclePreset;
+use crate::physics::presets::{Preset, MOTOR_LAYOUT, ROTOR_INERTIA_KG_M2};
+use crate::physics::vehicle::{
+    Environment, Motor, MotorState, Options, Servo, Spin, Vehicle, MAX_TILT_DEG,
 };
-use crate::physics::vehicle::{Environment, Motor, Options, Spin, Vehicle, MAX_TILT_DEG};
 use crate::physics::ModelError;
 
-/// One motor's settings.
+/// The most motors the app edits (scenario files keep up to 64).
+pub const MAX_APP_MOTORS: usize = 16;
+/// How far from the centre of gravity a motor may sit in the app, m.
+pub const MAX_POSITION_M: f64 = 5.0;
+
+/// One motor's settings, with the scenario file's key names.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, try_from = "crate::app::wire::MotorWire")]
 pub struct MotorConfig {
+    /// Hub position from the centre of gravity, body axes (x forward, y right, z down), m.
+    pub position_m: [f64; 3],
     /// `[beta_x, beta_y]`, deg (MODEL.md signs).
     pub tilt_deg: [f64; 2],
     /// Seen from above; `"cw"` or `"ccw"` in JSON.
     pub spin: Spin,
     /// Command offset from the base speed, rpm.
     pub delta_rpm: f64,
+    /// Stopped: no thrust, no torque, whatever the command.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub failed: bool,
+    /// Held at this speed, rpm, whatever the command.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stuck_rpm: Option<f64>,
+    /// The tilt a servo sets, which trim solves (`"beta_x"` or `"beta_y"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo: Option<Servo>,
+}
+
+impl MotorConfig {
+    /// The motor's state in the model.
+    pub fn state(&self) -> MotorState {
+        match (self.failed, self.stuck_rpm) {
+            (true, _) => MotorState::Failed,
+            (false, Some(rpm)) => MotorState::Stuck { rpm },
+            (false, None) => MotorState::Working,
+        }
+    }
+
+    /// The settings of a model motor (no command offset).
+    pub fn from_motor(m: &Motor) -> Self {
+        // Degrees to 1e-9 deg: 30 deg comes back as 30, not 29.999999999999996
+        // (the model keeps radians), so a file's or a preset's angles read as written.
+        let deg = |x: f64| (x * 1e9).round() / 1e9 + 0.0;
+        Self {
+            position_m: m.position_body_m.to_array(),
+            tilt_deg: m.tilt_deg().map(deg),
+            spin: m.spin,
+            delta_rpm: 0.0,
+            failed: m.state == MotorState::Failed,
+            stuck_rpm: match m.state {
+                MotorState::Stuck { rpm } => Some(rpm),
+                _ => None,
+            },
+            servo: m.servo,
+        }
+    }
 }
 
 /// Everything the panels edit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, try_from = "crate::app::wire::LiveConfigWire")]
 pub struct LiveConfig {
-    /// The preset whose tilts and spins these are, or None (`"custom"` in JSON).
+    /// The built-in vehicle these motors are, or None (`"custom"` in JSON).
     #[serde(with = "preset_or_custom")]
-    pub preset: Option<Preset>,
+    pub preset: Option<VehiclePreset>,
     pub mass_kg: f64,
     pub inertia_kg_m2: [f64; 3],
-    /// Arm length in x and in y, m (motor i sits at the paper's layout times this).
-    pub arm_m: f64,
     /// Common speed command, rpm.
     pub base_rpm: f64,
     pub motors: Vec<MotorConfig>,
@@ -60,129 +106,125 @@ impl OptionsConfig {
     }
 }
 
-impl<'de> Deserialize<'de> for OptionsConfig {
-    /// The wind, then every other key read as [`Options`] (which refuses
-    /// unknown keys, naming them).
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        #[derive(Deserialize)]
-        #[serde(untagged)]
-        enum Value {
-            Number(f64),
-            Vector([f64; 3]),
-        }
-        let map = std::collections::BTreeMap::<String, Value>::deserialize(d)?;
-        let mut wind_nav_m_s = [0.0; 3];
-        let mut rest = Vec::new();
-        for (key, value) in map {
-            match (key.as_str(), value) {
-                ("wind_nav_m_s", Value::Vector(w)) => wind_nav_m_s = w,
-                ("wind_nav_m_s", Value::Number(_)) => {
-                    return Err(D::Error::custom(
-                        "wind_nav_m_s: expected [north, east, down] in m/s",
-                    ))
-                }
-                (_, Value::Number(x)) => rest.push((key, x)),
-                (_, Value::Vector(_)) => {
-                    return Err(D::Error::custom(format!("{key}: expected a number")))
-                }
-            }
-        }
-        let model = Options::deserialize(serde::de::value::MapDeserializer::<
-            _,
-            serde::de::value::Error,
-        >::new(rest.into_iter()))
-        .map_err(D::Error::custom)?;
-        Ok(Self {
-            model,
-            wind_nav_m_s,
-        })
-    }
-}
-
-/// A preset, or `custom` (a configuration of no preset), as `setConfig` takes it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PresetChoice {
-    Preset(Preset),
-    Custom,
-}
-
-impl<'de> Deserialize<'de> for PresetChoice {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        Ok(preset_or_custom::deserialize(d)?.map_or(Self::Custom, Self::Preset))
-    }
-}
-
-/// `preset` in JSON: a preset's key, or `"custom"` for none.
-mod preset_or_custom {
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    use crate::physics::presets::Preset;
-
-    const CUSTOM: &str = "custom";
-
-    pub fn serialize<S: Serializer>(p: &Option<Preset>, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(p.map_or(CUSTOM, Preset::key))
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Preset>, D::Error> {
-        let key = std::borrow::Cow::<'de, str>::deserialize(d)?;
-        if key == CUSTOM {
-            return Ok(None);
-        }
-        key.parse()
-            .map(Some)
-            .map_err(|e| serde::de::Error::custom(format!("{e} or \"{CUSTOM}\"")))
-    }
-}
+pub use crate::app::patch::{ConfigPatch, MotorPatch, PresetChoice};
 
 impl LiveConfig {
-    /// A preset on the Table 1 vehicle, commands at zero (press Trim to hover).
+    /// One of the paper's presets on the Table 1 vehicle, commands at zero
+    /// (press Trim to hover).
     pub fn preset(p: Preset) -> Self {
-        let tilts = p.tilts_deg();
+        Self::vehicle_preset(VehiclePreset::Paper(p))
+    }
+
+    /// Any built-in vehicle, commands at zero.
+    pub fn vehicle_preset(p: VehiclePreset) -> Self {
+        let v = p.vehicle(&crate::formats::propeller_csv::apc_9x45mr());
         Self {
             preset: Some(p),
-            mass_kg: MASS_KG,
-            inertia_kg_m2: INERTIA_KG_M2,
-            arm_m: ARM_M,
+            ..Self::from_vehicle(&v)
+        }
+    }
+
+    /// The settings of a model vehicle (commands at zero, options kept off).
+    pub fn from_vehicle(v: &Vehicle) -> Self {
+        Self {
+            preset: None,
+            mass_kg: v.mass_kg,
+            inertia_kg_m2: v.inertia_kg_m2.to_array(),
             base_rpm: 0.0,
-            motors: MOTOR_LAYOUT
-                .iter()
-                .zip(tilts)
-                .map(|(&(_, spin), tilt_deg)| MotorConfig {
-                    tilt_deg,
-                    spin,
-                    delta_rpm: 0.0,
-                })
-                .collect(),
+            motors: v.motors.iter().map(MotorConfig::from_motor).collect(),
             options: OptionsConfig::default(),
         }
     }
 
-    /// Sets tilts and spins to a preset's, keeping mass, inertia and commands.
-    pub fn apply_preset(&mut self, p: Preset) {
-        let fresh = Self::preset(p);
-        for (m, f) in self.motors.iter_mut().zip(fresh.motors) {
-            m.tilt_deg = f.tilt_deg;
-            m.spin = f.spin;
+    /// Whether the motors sit on the paper's square layout, in its order.
+    pub fn on_paper_layout(&self) -> bool {
+        self.motors.len() == MOTOR_LAYOUT.len() && {
+            let arm = self.motors[0].position_m[0].abs();
+            self.motors.iter().zip(MOTOR_LAYOUT).all(|(m, (p, _))| {
+                let want = [p[0] * arm, p[1] * arm, 0.0];
+                (0..3).all(|k| (m.position_m[k] - want[k]).abs() <= 1e-9)
+            })
+        }
+    }
+
+    /// Chooses a preset. One of the paper's on the paper's layout sets its
+    /// tilts and spins and keeps the rest (mass, inertia, arm, commands), as
+    /// the paper changes only those; any other replaces the vehicle (motors,
+    /// mass, inertia; commands at zero), the options kept.
+    pub fn apply_preset(&mut self, p: VehiclePreset) {
+        let fresh = Self::vehicle_preset(p);
+        match p {
+            VehiclePreset::Paper(_) if self.on_paper_layout() => {
+                for (m, f) in self.motors.iter_mut().zip(fresh.motors) {
+                    m.tilt_deg = f.tilt_deg;
+                    m.spin = f.spin;
+                    m.servo = None;
+                }
+            }
+            _ => {
+                let options = std::mem::take(&mut self.options);
+                *self = Self { options, ..fresh };
+            }
         }
         self.preset = Some(p);
     }
 
-    /// After an edit: `custom` unless the tilts (within 1e-9 deg, so an
-    /// imported geometry's rounding still counts) and spins equal a preset's.
+    /// After an edit: `custom` unless the geometry is a preset's. The
+    /// paper's presets are their tilts and spins on the paper's layout at any
+    /// arm; a frame is its positions, tilts, spins and servos (within 1e-9,
+    /// so an imported geometry's rounding still counts).
     pub fn classify(&mut self) {
-        self.preset = Preset::ALL.into_iter().find(|&p| {
-            let f = Self::preset(p);
-            f.motors.iter().zip(&self.motors).all(|(a, b)| {
-                (0..2).all(|k| (a.tilt_deg[k] - b.tilt_deg[k]).abs() <= 1e-9) && a.spin == b.spin
-            })
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-9;
+        // A servo's own angle is the trim's to set: it does not count.
+        let free = |m: &MotorConfig, k: usize| {
+            matches!(
+                (m.servo, k),
+                (Some(Servo::BetaX), 0) | (Some(Servo::BetaY), 1)
+            )
+        };
+        let same = |a: &MotorConfig, b: &MotorConfig, positions: bool| {
+            (0..2).all(|k| free(a, k) || near(a.tilt_deg[k], b.tilt_deg[k]))
+                && a.spin == b.spin
+                && a.servo == b.servo
+                && (!positions || (0..3).all(|k| near(a.position_m[k], b.position_m[k])))
+        };
+        let on_paper = self.on_paper_layout();
+        self.preset = VehiclePreset::all().into_iter().find(|&p| {
+            let f = Self::vehicle_preset(p);
+            let paper = p.paper().is_some();
+            f.motors.len() == self.motors.len()
+                && (!paper || on_paper)
+                && f.motors
+                    .iter()
+                    .zip(&self.motors)
+                    .all(|(a, b)| same(a, b, !paper))
         });
     }
 
     /// The preset's key, or `custom`.
     pub fn preset_key(&self) -> &'static str {
-        self.preset.map_or("custom", Preset::key)
+        self.preset.map_or("custom", VehiclePreset::key)
+    }
+
+    /// The farthest motor's distance from the centre of gravity, m.
+    pub fn radius_m(&self) -> f64 {
+        self.motors
+            .iter()
+            .map(|m| glam::DVec3::from_array(m.position_m).length())
+            .fold(0.0, f64::max)
+    }
+
+    /// Scales every motor position so that the farthest sits `radius_m` away.
+    pub fn set_radius_m(&mut self, radius_m: f64) {
+        let now = self.radius_m();
+        if now > 0.0 && radius_m.is_finite() {
+            let k = radius_m / now;
+            for m in &mut self.motors {
+                for x in &mut m.position_m {
+                    *x *= k;
+                }
+            }
+        }
     }
 
     /// Per-motor speed commands, rpm.
@@ -208,27 +250,29 @@ impl LiveConfig {
 
     /// The physics vehicle, every value checked (errors name the field).
     pub fn to_vehicle(&self) -> Result<Vehicle, ModelError> {
-        if self.motors.len() != MOTOR_LAYOUT.len() {
+        if self.motors.is_empty() || self.motors.len() > MAX_APP_MOTORS {
             return Err(ModelError::invalid(
                 "motors",
                 format!(
-                    "the app flies {} motors, got {}",
-                    MOTOR_LAYOUT.len(),
+                    "the app flies 1 to {MAX_APP_MOTORS} motors, got {}",
                     self.motors.len()
                 ),
-            ));
-        }
-        crate::physics::error::positive("arm_m", self.arm_m)?;
-        if self.arm_m > 5.0 {
-            return Err(ModelError::invalid(
-                "arm_m",
-                format!("must be at most 5 m, got {}", self.arm_m),
             ));
         }
         crate::physics::error::finite("base_rpm", self.base_rpm)?;
         let prop = crate::formats::propeller_csv::apc_9x45mr();
         let mut motors = Vec::new();
-        for (i, (m, &(p, _))) in self.motors.iter().zip(MOTOR_LAYOUT.iter()).enumerate() {
+        for (i, m) in self.motors.iter().enumerate() {
+            for (k, x) in m.position_m.iter().enumerate() {
+                let field = format!("motors[{i}].position_m[{k}]");
+                let x = crate::physics::error::finite(&field, *x)?;
+                if x.abs() > MAX_POSITION_M {
+                    return Err(ModelError::invalid(
+                        field,
+                        format!("must be within +-{MAX_POSITION_M} m, got {x}"),
+                    ));
+                }
+            }
             for k in 0..2 {
                 let t = crate::physics::error::finite(
                     &format!("motors[{i}].tilt_deg[{k}]"),
@@ -242,14 +286,20 @@ impl LiveConfig {
                 }
             }
             crate::physics::error::finite(&format!("motors[{i}].delta_rpm"), m.delta_rpm)?;
+            if m.failed && m.stuck_rpm.is_some() {
+                return Err(ModelError::invalid(
+                    format!("motors[{i}].stuck_rpm"),
+                    "a motor is failed or stuck, not both",
+                ));
+            }
             motors.push(Motor {
-                position_body_m: glam::DVec3::new(p[0] * self.arm_m, p[1] * self.arm_m, 0.0),
+                position_body_m: glam::DVec3::from_array(m.position_m),
                 tilt_x_rad: m.tilt_deg[0].to_radians(),
                 tilt_y_rad: m.tilt_deg[1].to_radians(),
                 spin: m.spin,
                 propeller: prop.clone(),
-                state: crate::physics::MotorState::Working,
-                servo: None,
+                state: m.state(),
+                servo: m.servo,
             });
         }
         let v = Vehicle {
@@ -280,155 +330,31 @@ impl LiveConfig {
         }
         Ok(env)
     }
-}
 
-/// A partial update, as `window.tiltlab.setConfig(json)` takes it. Every
-/// field is optional; unknown fields are refused.
-#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ConfigPatch {
-    /// A preset's key (its tilts and spins), or `"custom"` (no change).
-    pub preset: Option<PresetChoice>,
-    /// Per-motor `[beta_x, beta_y]`, deg.
-    pub tilt_deg: Option<Vec<[f64; 2]>>,
-    /// Per-motor speed commands, rpm.
-    pub rpm: Option<Vec<f64>>,
-    pub base_rpm: Option<f64>,
-    pub spin: Option<Vec<Spin>>,
-    pub mass_kg: Option<f64>,
-    pub inertia_kg_m2: Option<[f64; 3]>,
-    pub arm_m: Option<f64>,
-    pub paused: Option<bool>,
-    pub time_scale: Option<f64>,
-    /// `true`: hold the trim speeds.
-    pub trim: Option<bool>,
-    /// `true`: fly under the stabilising controller; `false`: direct motor commands.
-    pub stabilised: Option<bool>,
-    /// Stick positions `[roll, pitch, yaw, throttle]`, each in -1..=1.
-    pub sticks: Option<[f64; 4]>,
-    /// Presets to fly beside this configuration (compare mode; replaces the ghosts, at most 2).
-    pub compare: Option<Vec<Preset>>,
-    /// Options beyond the paper (replaces them all).
-    pub options: Option<OptionsConfig>,
-    /// The input sequences (replaces the list), with the scenario file's
-    /// tables and keys: `{"doublets": [{"axis": "yaw", "start_s": 0.5, ...}]}`.
-    pub sequences: Option<crate::formats::scenario::SequenceTables>,
-    /// `true`: fly the input sequences (after the rest of the patch).
-    pub fly_sequences: Option<bool>,
-    /// `true`: back to rest at the origin (after the rest of the patch).
-    pub reset: Option<bool>,
-}
-
-impl ConfigPatch {
-    /// Parses JSON, naming the field of any error.
-    pub fn from_json(text: &str) -> Result<Self, AppError> {
-        let mut de = serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            let field = if path == "." { "config".into() } else { path };
-            AppError::field(field, e.into_inner().to_string())
-        })
-    }
-
-    /// Applies the configuration part to `config` (a copy is checked by the caller).
-    pub fn apply_to(&self, config: &mut LiveConfig) -> Result<(), AppError> {
-        let n = config.motors.len();
-        let check_len = |field: &str, len: usize| {
-            if len == n {
-                Ok(())
-            } else {
-                Err(AppError::field(
-                    field,
-                    format!("needs {n} values, got {len}"),
-                ))
-            }
-        };
-        if let Some(PresetChoice::Preset(preset)) = self.preset {
-            config.apply_preset(preset);
-        }
-        if let Some(t) = &self.tilt_deg {
-            check_len("tilt_deg", t.len())?;
-            for (m, t) in config.motors.iter_mut().zip(t) {
-                m.tilt_deg = *t;
-            }
-        }
-        if let Some(s) = &self.spin {
-            check_len("spin", s.len())?;
-            for (m, s) in config.motors.iter_mut().zip(s) {
-                m.spin = *s;
-            }
-        }
-        if let Some(b) = self.base_rpm {
-            config.base_rpm = b;
-        }
-        if let Some(r) = &self.rpm {
-            check_len("rpm", r.len())?;
-            for (k, x) in r.iter().enumerate() {
-                if !x.is_finite() || *x < 0.0 || *x > 100_000.0 {
-                    return Err(AppError::field(
-                        format!("rpm[{k}]"),
-                        format!("must be within 0..100000, got {x}"),
-                    ));
-                }
-            }
-            config.set_rpm_commands(r);
-        }
-        if let Some(m) = self.mass_kg {
-            config.mass_kg = m;
-        }
-        if let Some(i) = self.inertia_kg_m2 {
-            config.inertia_kg_m2 = i;
-        }
-        if let Some(a) = self.arm_m {
-            config.arm_m = a;
-        }
-        if let Some(o) = &self.options {
-            config.options = o.clone();
-            config.to_environment()?;
-        }
-        if self.tilt_deg.is_some() || self.spin.is_some() {
-            config.classify();
-        }
-        if let Some(t) = self.time_scale {
-            if !(0.1..=4.0).contains(&t) {
-                return Err(AppError::field(
-                    "time_scale",
-                    format!("must be within 0.1..4, got {t}"),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
-
-impl LiveConfig {
-    /// A configuration from a scenario file, when the app can fly it
-    /// (four motors on the paper's layout, any tilts, spins and speeds).
+    /// A configuration from a scenario file: its vehicle as written (every
+    /// motor's position, tilts, spin, state and servo, up to
+    /// [`MAX_APP_MOTORS`]), options, wind and speeds. The app turns every
+    /// motor on the APC 9x4.5MR table.
     pub fn from_scenario(sc: &crate::physics::run::Scenario) -> Result<LiveConfig, AppError> {
         let v = &sc.vehicle;
-        let arm = crate::physics::presets::paper_layout_arm_m(v)?;
-        let mut config = LiveConfig::preset(Preset::Normal);
-        config.mass_kg = v.mass_kg;
-        config.inertia_kg_m2 = v.inertia_kg_m2.to_array();
-        config.arm_m = arm;
-        for (c, m) in config.motors.iter_mut().zip(&v.motors) {
-            c.tilt_deg = m.tilt_deg();
-            c.spin = m.spin;
-        }
+        let mut config = LiveConfig::from_vehicle(v);
         config.options = OptionsConfig {
             model: v.options,
             wind_nav_m_s: sc.environment.wind_nav_m_s.to_array(),
         };
+        config.to_vehicle()?;
         match &sc.run.base_rpm {
             crate::physics::run::BaseRpm::Values(r) => config.set_rpm_commands(r),
             crate::physics::run::BaseRpm::Trim => {
                 let t = crate::physics::trim::trim(v, &sc.environment)
                     .map_err(|e| AppError::field("run.base_rpm", format!("\"trim\", but {e}")))?;
                 config.set_rpm_commands(&t.rpm);
+                for (m, tilt) in config.motors.iter_mut().zip(&t.tilt_deg) {
+                    m.tilt_deg = *tilt;
+                }
             }
         }
         config.classify();
-        config.to_vehicle()?;
         Ok(config)
     }
 }

@@ -13,12 +13,14 @@ pub mod live;
 mod open;
 mod panel_width;
 pub mod panels;
+pub mod patch;
 pub mod platform;
 pub mod present;
 pub mod sections;
 pub mod share;
 pub mod style;
 pub mod view;
+pub mod wire;
 
 use std::sync::Arc;
 
@@ -276,11 +278,13 @@ impl TiltlabApp {
         }
     }
 
-    /// Space runs and pauses, `.` steps (outside text fields).
+    /// Space runs and pauses, `.` steps, Ctrl+Z undoes and Ctrl+Shift+Z
+    /// redoes a configuration edit (outside text fields).
     fn shortcuts(&mut self, ctx: &egui::Context) {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
+        self.live.undo_redo_keys(ctx);
         let (space, period) = ctx.input(|i| {
             (
                 i.key_pressed(egui::Key::Space),
@@ -311,6 +315,9 @@ impl TiltlabApp {
         });
         vehicle::manoeuvres_ui(ui, &mut self.live, s);
         vehicle::edit_ui(ui, &mut self.live, s);
+        s.show(ui, "Frame geometry (top view)", false, |ui| {
+            panels::geometry::geometry_ui(ui, &mut self.live)
+        });
         s.show(ui, "Control effectiveness", false, |ui| {
             effectiveness::effectiveness_ui(ui, &self.live);
             ui.separator();

@@ -21,11 +21,12 @@ use crate::studies::experiments::Experiment;
 pub use crate::studies::quantities::{Quantity, QUANTITIES};
 
 /// The side panel's sections, by the names a lesson (and a share link) opens.
-pub const SECTION_NAMES: [&str; 14] = [
+pub const SECTION_NAMES: [&str; 15] = [
     "Flight mode",
     "Manoeuvres (paper, from trim)",
     "Motor speeds",
     "Tilts and spins",
+    "Frame geometry (top view)",
     "Vehicle",
     "Control effectiveness",
     "Why it turns (moment parts)",

@@ -276,7 +276,8 @@ fn drop_file(h: &mut Harness<'static, TiltlabApp>, name: &str, bytes: &[u8]) {
 fn dropped_flight_log_and_bench_table_replay_in_the_app() {
     let mut h = harness();
     h.step();
-    h.get_by_label("Validation replay (flight log)").click();
+    h.get_by_label("Validation replay (flight log)")
+        .click_accesskit();
     h.step();
     // A CSV that is neither is refused with a message.
     drop_file(&mut h, "notes.csv", b"a,b\n1,2\n");

@@ -60,12 +60,21 @@ fn a_scenario_file_opens_in_the_app() {
     .unwrap()
     .to_scenario(None)
     .unwrap();
-    let mut six = hexa.clone();
-    six.vehicle.motors.push(six.vehicle.motors[0].clone());
-    assert!(LiveConfig::from_scenario(&six)
-        .unwrap_err()
-        .to_string()
-        .starts_with("motors: the app flies 4 motors"));
+    // Any vehicle opens as written, up to 16 motors.
+    let mut five = hexa.clone();
+    let mut extra = five.vehicle.motors[0].clone();
+    extra.position_body_m = glam::DVec3::new(0.05, 0.3, -0.02);
+    five.vehicle.motors.push(extra);
+    let c = LiveConfig::from_scenario(&five).unwrap();
+    assert_eq!(c.motors.len(), 5);
+    assert_eq!(c.motors[4].position_m, [0.05, 0.3, -0.02]);
+    assert_eq!(c.preset, None);
+    let mut many = hexa.clone();
+    while many.vehicle.motors.len() < 17 {
+        many.vehicle.motors.push(many.vehicle.motors[0].clone());
+    }
+    let e = LiveConfig::from_scenario(&many).unwrap_err().to_string();
+    assert!(e.starts_with("motors: the app flies 1 to 16 motors"), "{e}");
 }
 
 fn cases() -> u32 {
@@ -136,8 +145,9 @@ proptest! {
 }
 
 /// Links written by the build before the configuration's names became enums
-/// (`tests/data/share_links_v1.txt`, captured from commit b0866f7): each
-/// still opens, to the same configuration, and is written back byte for byte.
+/// (`tests/data/share_links_v1.txt`, captured from commit b0866f7; they carry
+/// `arm_m` and no motor positions): each still opens, to the same
+/// configuration, and its link written now (with positions) opens to it too.
 #[test]
 fn share_links_from_the_previous_build_still_open() {
     use tiltlab::physics::presets::Preset;
@@ -145,10 +155,16 @@ fn share_links_from_the_previous_build_still_open() {
     assert_eq!(links.len(), 4);
     for (link, preset) in links.iter().zip(Preset::ALL) {
         let c = LiveConfig::from_fragment(link).unwrap().unwrap();
-        assert_eq!(c.preset, Some(preset));
+        assert_eq!(
+            c.preset,
+            Some(tiltlab::physics::frames::VehiclePreset::Paper(preset))
+        );
         assert_eq!(c.base_rpm, 5200.0);
         assert_eq!(c.motors, LiveConfig::preset(preset).motors);
-        assert_eq!(c.to_fragment(), *link);
+        let again = LiveConfig::from_fragment(&c.to_fragment())
+            .unwrap()
+            .unwrap();
+        assert_eq!(again, c);
     }
     let c = LiveConfig::from_fragment(links[3]).unwrap().unwrap();
     assert_eq!(c.preset, None);
@@ -159,7 +175,14 @@ fn share_links_from_the_previous_build_still_open() {
     assert_eq!(c.options.model.rotor_drag_n_per_m_s_per_rev_s, 0.001);
     assert_eq!(c.options.wind_nav_m_s, [1.0, -2.0, 0.5]);
     assert_eq!(c.rpm_commands(), vec![5100.0, 5400.5, 5000.0, 5600.25]);
-    assert_eq!(c.to_fragment(), links[3]);
+    // Its arm_m of 0.23 m puts the motors at the paper's layout times 0.23.
+    assert_eq!(c.motors[1].position_m, [-0.23, -0.23, 0.0]);
+    assert_eq!(
+        LiveConfig::from_fragment(&c.to_fragment())
+            .unwrap()
+            .unwrap(),
+        c
+    );
 }
 
 /// The options object is one flat JSON object whose unknown keys are refused by name.

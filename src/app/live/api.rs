@@ -113,6 +113,31 @@ pub struct LiveState {
     pub mixer: Option<crate::app::live::MixerState>,
     /// The input sequences listed (the scenario file's tables) and their play.
     pub sequences: crate::app::live::SequencesState,
+    /// Every motor as the configuration holds it (the scenario file's keys).
+    pub motors: Vec<MotorView>,
+    /// The available control authority index at hover (Du et al. 2015) of
+    /// the vehicle with its failed motors out, at the app's 10000 rpm.
+    pub acai: Option<AcaiView>,
+}
+
+/// One motor in `getState().motors`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MotorView {
+    pub position_m: [f64; 3],
+    pub tilt_deg: [f64; 2],
+    pub spin: Spin,
+    pub propeller: &'static str,
+    pub failed: bool,
+    pub stuck_rpm: Option<f64>,
+    pub servo: Option<crate::physics::Servo>,
+}
+
+/// `getState().acai`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AcaiView {
+    pub acai: f64,
+    pub controllable: bool,
+    pub rank: usize,
 }
 
 impl LiveSim {
@@ -145,6 +170,36 @@ impl LiveSim {
                 .collect(),
             j: out.iter().map(|o| o.j).collect(),
             v_axial_m_s: out.iter().map(|o| o.v_axial_m_s).collect(),
+            motors: self
+                .config
+                .motors
+                .iter()
+                .map(|m| MotorView {
+                    position_m: m.position_m,
+                    tilt_deg: m.tilt_deg,
+                    spin: m.spin,
+                    propeller: crate::formats::propeller_csv::APC_9X45MR_KEY,
+                    failed: m.failed,
+                    stuck_rpm: m.stuck_rpm,
+                    servo: m.servo,
+                })
+                .collect(),
+            acai: {
+                let v = self.vehicle();
+                let env = self.environment();
+                crate::physics::acai::acai_of(
+                    v,
+                    env,
+                    crate::physics::control::DEFAULT_MAX_RPM,
+                    &vec![true; v.motors.len()],
+                )
+                .ok()
+                .map(|a| AcaiView {
+                    acai: a.acai,
+                    controllable: a.controllable,
+                    rank: a.rank,
+                })
+            },
             preset: self.config.preset_key(),
             mass_kg: self.config.mass_kg,
             paused: self.paused,

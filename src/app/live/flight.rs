@@ -39,7 +39,7 @@ pub struct Flight {
     /// The inputs of the next step (commands and disturbances).
     inputs: Inputs,
     /// The trim of the vehicle, or why it has none.
-    trim: Result<Vec<f64>, ModelError>,
+    trim: Result<crate::physics::trim::Trim, ModelError>,
     pub history: VecDeque<Sample>,
     pub trail: VecDeque<DVec3>,
     /// Set when a step diverged: the step was undone and the flight stopped.
@@ -53,7 +53,7 @@ impl Flight {
         let sim = Simulator::new(vehicle, env, DT_S)?;
         let n = sim.vehicle().motors.len();
         let mut f = Self {
-            trim: trim(sim.vehicle(), sim.environment()).map(|t| t.rpm),
+            trim: trim(sim.vehicle(), sim.environment()),
             sim,
             controller: None,
             inputs: Inputs {
@@ -113,7 +113,25 @@ impl Flight {
 
     /// The trim speeds, or why there are none.
     pub fn trim(&self) -> Result<&[f64], &ModelError> {
-        self.trim.as_deref()
+        self.trim.as_ref().map(|t| t.rpm.as_slice())
+    }
+
+    /// The whole trim solution: with the servo angles and hover attitude
+    /// where it solved them.
+    pub fn trim_solution(&self) -> Result<&crate::physics::trim::Trim, &ModelError> {
+        self.trim.as_ref()
+    }
+
+    /// Where the vehicle rests: at the origin, level, or at the hover
+    /// attitude a servo trim solved.
+    pub fn rest_state(&self) -> State {
+        match &self.trim {
+            Ok(t) if t.solved_servos => State {
+                nav_from_body: t.attitude(0.0),
+                ..State::default()
+            },
+            _ => State::default(),
+        }
     }
 
     /// The controller, when stabilised.
@@ -125,8 +143,13 @@ impl Flight {
     /// a controller rebuilt for it. A vehicle the model refuses changes nothing;
     /// one the controller cannot fly drops the controller and says why.
     pub fn set_vehicle(&mut self, vehicle: Vehicle) -> Result<(), ModelError> {
+        let recount = vehicle.motors.len() != self.sim.vehicle().motors.len();
         self.sim.set_vehicle(vehicle)?;
-        self.trim = trim(self.sim.vehicle(), self.sim.environment()).map(|t| t.rpm);
+        if recount {
+            // Per-motor history of another motor count would not line up.
+            self.history.clear();
+        }
+        self.trim = trim(self.sim.vehicle(), self.sim.environment());
         self.rebuild_controller()
     }
 
@@ -136,7 +159,7 @@ impl Flight {
             return Ok(());
         }
         self.sim.set_environment(env)?;
-        self.trim = trim(self.sim.vehicle(), self.sim.environment()).map(|t| t.rpm);
+        self.trim = trim(self.sim.vehicle(), self.sim.environment());
         self.rebuild_controller()
     }
 
@@ -174,9 +197,10 @@ impl Flight {
 
     /// Back to rest at the origin on speeds `rpm`; history, trail and a stop cleared.
     pub fn reset(&mut self, rpm: &[f64]) {
-        self.sim.reset(State::default(), rpm);
+        let rest = self.rest_state();
+        self.sim.reset(rest, rpm);
         if let Some(c) = &mut self.controller {
-            c.reset(&State::default());
+            c.reset(&rest);
         }
         self.history.clear();
         self.trail.clear();

@@ -125,8 +125,17 @@ impl LiveSim {
             self.notice = Some(e.to_string());
             return;
         }
+        if experiment.delta_rpm().is_some() && !self.config.on_paper_layout() {
+            self.notice = Some(format!(
+                "{experiment}: the paper's rpm pulses name motors M1..M4 on its square layout, \
+                 which this vehicle does not have; the disturbance works on any vehicle"
+            ));
+            return;
+        }
         let mut said = Vec::new();
-        if self.config.preset == Some(Preset::VTail) && experiment == Experiment::Yaw {
+        if self.config.preset == Some(crate::physics::frames::VehiclePreset::Paper(Preset::VTail))
+            && experiment == Experiment::Yaw
+        {
             said.push(format!(
                 "the paper's yaw test flies the V-tail at {VTAIL_YAW_MASS_KG} kg (yours: {} kg)",
                 restore.mass_kg

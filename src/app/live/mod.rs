@@ -5,6 +5,7 @@
 
 pub mod api;
 pub mod flight;
+mod history;
 mod manoeuvre;
 mod mixer;
 mod sequences;
@@ -55,6 +56,8 @@ impl std::ops::Deref for Ghost {
 /// The live simulation.
 pub struct LiveSim {
     pub config: LiveConfig,
+    /// Configuration edits to undo and redo.
+    pub history: history::ConfigHistory,
     pub paused: bool,
     /// 0.1 .. 4.
     pub time_scale: f64,
@@ -137,6 +140,7 @@ impl LiveSim {
             sequences: Vec::new(),
             sequence_play: None,
             sequence_peaks_rad_s: None,
+            history: history::ConfigHistory::default(),
         };
         s.reset();
         Ok(s)
@@ -200,10 +204,17 @@ impl LiveSim {
 
     /// Sets the commands to the trim of the current vehicle (reports when none exists).
     pub fn trim(&mut self) {
-        match self.main.trim() {
+        match self.main.trim_solution() {
             Ok(t) => {
-                let t = t.to_vec();
-                self.config.set_rpm_commands(&t);
+                let t = t.clone();
+                // The servo angles the trim solved become the motors' tilts.
+                if let Some(c) = self.config.with_solved_servos(&t) {
+                    if let Err(e) = self.set_config(c) {
+                        self.notice = Some(e.to_string());
+                        return;
+                    }
+                }
+                self.config.set_rpm_commands(&t.rpm);
                 self.notice = None;
                 self.refresh_outputs();
             }

@@ -17,7 +17,7 @@ pub fn compare_ui(ui: &mut egui::Ui, live: &mut LiveSim, scene: &mut SceneOption
         )
         .small(),
     );
-    let current = live.config.preset;
+    let current = live.config.preset.and_then(|p| p.paper());
     ui.horizontal_wrapped(|ui| {
         for p in Preset::ALL {
             if Some(p) == current {

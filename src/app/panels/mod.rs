@@ -5,6 +5,7 @@
 pub mod compare;
 pub mod effectiveness;
 pub mod flight;
+pub mod geometry;
 pub mod lesson;
 pub mod mixer;
 pub mod moments;

@@ -116,14 +116,18 @@ pub fn plots_ui(ui: &mut egui::Ui, live: &LiveSim, height: f32) {
         .show(&mut cols[1], h, &ghosts, link, height + 10.0, &mut choices);
     });
     ui.columns(3, |cols| {
-        TimePlot::new("thrust", "thrust N", motors(), 0.0, &|s, i| s.thrust_n[i])
-            .starting_at_zero()
-            .show(&mut cols[0], h, &[], link, height, &mut choices);
-        TimePlot::new("j", "J", motors(), 0.02, &|s, i| s.j[i])
+        // Samples from before a motor was added have no value for it: NaN, a gap.
+        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(f64::NAN);
+        TimePlot::new("thrust", "thrust N", motors(), 0.0, &|s, i| {
+            at(&s.thrust_n, i)
+        })
+        .starting_at_zero()
+        .show(&mut cols[0], h, &[], link, height, &mut choices);
+        TimePlot::new("j", "J", motors(), 0.02, &|s, i| at(&s.j, i))
             .hint("J = V / (n D): advance ratio, the axial airspeed over tip speed per turn")
             .show(&mut cols[1], h, &[], link, height, &mut choices);
         TimePlot::new("vaxial", "V axial m/s", motors(), 0.1, &|s, i| {
-            s.v_axial_m_s[i]
+            at(&s.v_axial_m_s, i)
         })
         .hint("V axial: the airspeed of the motor's hub along its thrust axis, m/s")
         .show(&mut cols[2], h, &[], link, height, &mut choices);

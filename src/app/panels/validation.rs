@@ -117,8 +117,13 @@ impl ValidationPanel {
         };
         let corrections = Corrections {
             rpm_scale: v.rpm_scale,
-            motor_rpm_scale: v.motor_rpm_scale.to_vec(),
-            arm_delta_m: v.arm_delta_mm.iter().map(|mm| mm * 1e-3).collect(),
+            // The corrections' four rows are the paper's motors; others get none.
+            motor_rpm_scale: (0..sc.vehicle.motors.len())
+                .map(|i| v.motor_rpm_scale.get(i).copied().unwrap_or(1.0))
+                .collect(),
+            arm_delta_m: (0..sc.vehicle.motors.len())
+                .map(|i| v.arm_delta_mm.get(i).map_or(0.0, |mm| mm * 1e-3))
+                .collect(),
         };
         let result = replay::replay(log, &sc, v.calibration.as_ref().map(|c| &c.1), &corrections)
             .map(|(rows, summary)| ValidationResult { rows, summary })

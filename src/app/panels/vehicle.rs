@@ -21,6 +21,7 @@ const TILTS: [(&str, &str); 2] = [
 
 /// The colour of what the app says it did.
 const INFO: Color32 = Color32::from_rgb(120, 200, 140);
+use crate::physics::frames::{Frame, VehiclePreset};
 use crate::physics::presets::Preset;
 use crate::physics::Spin;
 use crate::studies::experiments::Experiment;
@@ -79,13 +80,16 @@ pub fn run_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     ui.separator();
 }
 
-/// One click on a preset: its tilts and spins (mass, inertia and commands kept).
+/// One click on a preset: one of the paper's three (its tilts and spins;
+/// mass, inertia and commands kept) or a frame beyond the paper (the whole
+/// vehicle), then trim.
 pub fn preset_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     let mut config = live.config.clone();
     let mut changed = false;
     ui.horizontal_wrapped(|ui| {
         ui.label("Preset");
         for p in Preset::ALL {
+            let p = VehiclePreset::Paper(p);
             if ui
                 .selectable_label(config.preset == Some(p), p.label())
                 .clicked()
@@ -94,17 +98,31 @@ pub fn preset_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
                 changed = true;
             }
         }
-        ui.label(
-            RichText::new(if config.preset.is_none() {
-                "custom"
-            } else {
-                ""
+        let frame = match config.preset {
+            Some(VehiclePreset::Frame(f)) => f.label(),
+            Some(VehiclePreset::Paper(_)) => "more frames",
+            None => "custom",
+        };
+        egui::ComboBox::new("frame-presets", "frames")
+            .selected_text(frame)
+            .show_ui(ui, |ui| {
+                for f in Frame::ALL {
+                    let p = VehiclePreset::Frame(f);
+                    if ui
+                        .selectable_label(config.preset == Some(p), f.label())
+                        .on_hover_text(f.describe())
+                        .clicked()
+                    {
+                        config.apply_preset(p);
+                        changed = true;
+                    }
+                }
             })
-            .italics(),
-        );
+            .response
+            .on_hover_text("frames beyond the paper: hexa, octo, Y6, tricopter, fully actuated");
     });
     if changed {
-        let label = config.preset.map_or("custom", Preset::label);
+        let label = config.preset.map_or("custom", VehiclePreset::label);
         match live.set_config(config) {
             Ok(()) => {
                 live.back_to_trim();
@@ -205,9 +223,15 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim, sections: &mut Sections) {
                 )
                 .changed();
         }
-        changed |= ui
-            .add(egui::Slider::new(&mut config.arm_m, 0.05..=0.5).text("arm m"))
-            .changed();
+        let mut radius = config.radius_m();
+        if ui
+            .add(egui::Slider::new(&mut radius, 0.05..=1.0).text("size m"))
+            .on_hover_text("the farthest motor's distance from the centre of gravity; scales every motor's position")
+            .changed()
+        {
+            config.set_radius_m(radius);
+            changed = true;
+        }
         egui::CollapsingHeader::new("Options beyond the paper")
             .id_salt("options")
             .show(ui, |ui| {

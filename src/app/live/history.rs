@@ -1,0 +1,107 @@
+//! Undo and redo of configuration edits (Ctrl+Z, Ctrl+Shift+Z and the
+//! geometry section's buttons). Only edits made through
+//! [`LiveSim::edit_config`] are kept: a manoeuvre giving its settings back
+//! or a lesson step setting a vehicle are not edits of the user's.
+
+use crate::app::config::LiveConfig;
+use crate::app::error::AppError;
+use crate::app::live::LiveSim;
+
+/// How many edits undo remembers.
+pub const MAX_UNDO: usize = 100;
+
+/// The configurations before (undo) and after (redo) the current one.
+#[derive(Clone, Debug, Default)]
+pub struct ConfigHistory {
+    undo: Vec<LiveConfig>,
+    redo: Vec<LiveConfig>,
+}
+
+impl ConfigHistory {
+    /// Remembers `before` as the state an undo returns to; clears redo.
+    pub fn push(&mut self, before: LiveConfig) {
+        if self.undo.last() != Some(&before) {
+            self.undo.push(before);
+            if self.undo.len() > MAX_UNDO {
+                self.undo.remove(0);
+            }
+        }
+        self.redo.clear();
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+}
+
+impl LiveSim {
+    /// Applies an edit of the user's, remembered for undo. A refused edit
+    /// changes nothing (the configuration and the history are kept).
+    pub fn edit_config(&mut self, config: LiveConfig) -> Result<(), AppError> {
+        if config == self.config {
+            return Ok(());
+        }
+        let before = self.config.clone();
+        self.set_config(config)?;
+        self.history.push(before);
+        Ok(())
+    }
+
+    /// Ctrl+Z undoes, Ctrl+Shift+Z redoes (Cmd on a Mac).
+    pub fn undo_redo_keys(&mut self, ctx: &egui::Context) {
+        let (undo, redo) = ctx.input_mut(|i| {
+            // The longer chord first: Ctrl+Z would match Ctrl+Shift+Z too.
+            let redo = i.consume_key(
+                egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+                egui::Key::Z,
+            );
+            (i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z), redo)
+        });
+        if undo {
+            self.undo();
+        }
+        if redo {
+            self.redo();
+        }
+    }
+
+    /// Back to the configuration before the last edit (false: nothing to undo).
+    pub fn undo(&mut self) -> bool {
+        let Some(before) = self.history.undo.pop() else {
+            return false;
+        };
+        let now = self.config.clone();
+        match self.set_config(before.clone()) {
+            Ok(()) => {
+                self.history.redo.push(now);
+                true
+            }
+            Err(e) => {
+                self.notice = Some(format!("undo: {e}"));
+                false
+            }
+        }
+    }
+
+    /// The edit undone last, again (false: nothing to redo).
+    pub fn redo(&mut self) -> bool {
+        let Some(after) = self.history.redo.pop() else {
+            return false;
+        };
+        let now = self.config.clone();
+        match self.set_config(after) {
+            Ok(()) => {
+                self.history.undo.push(now);
+                true
+            }
+            Err(e) => {
+                self.notice = Some(format!("redo: {e}"));
+                false
+            }
+        }
+    }
+}
