@@ -39,6 +39,22 @@ pub struct MotorConfig {
     /// The tilt a servo sets, which trim solves (`"beta_x"` or `"beta_y"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub servo: Option<Servo>,
+    /// The library table this motor turns (`apc-SIZE`; omitted in JSON for
+    /// the paper's `apc-9x4.5mr`).
+    #[serde(
+        default = "default_propeller",
+        skip_serializing_if = "is_default_propeller"
+    )]
+    pub propeller: String,
+}
+
+/// The paper's propeller, every preset's.
+pub fn default_propeller() -> String {
+    crate::formats::propeller_csv::APC_9X45MR_KEY.to_owned()
+}
+
+fn is_default_propeller(id: &String) -> bool {
+    id == crate::formats::propeller_csv::APC_9X45MR_KEY
 }
 
 impl MotorConfig {
@@ -67,6 +83,7 @@ impl MotorConfig {
                 _ => None,
             },
             servo: m.servo,
+            propeller: m.propeller.name.clone(),
         }
     }
 }
@@ -186,6 +203,7 @@ impl LiveConfig {
             (0..2).all(|k| free(a, k) || near(a.tilt_deg[k], b.tilt_deg[k]))
                 && a.spin == b.spin
                 && a.servo == b.servo
+                && a.propeller == b.propeller
                 && (!positions || (0..3).all(|k| near(a.position_m[k], b.position_m[k])))
         };
         let on_paper = self.on_paper_layout();
@@ -260,9 +278,10 @@ impl LiveConfig {
             ));
         }
         crate::physics::error::finite("base_rpm", self.base_rpm)?;
-        let prop = crate::formats::propeller_csv::apc_9x45mr();
         let mut motors = Vec::new();
         for (i, m) in self.motors.iter().enumerate() {
+            let prop = crate::formats::propeller_library::get(&m.propeller)
+                .map_err(|e| ModelError::invalid(format!("motors[{i}].propeller"), e.message))?;
             for (k, x) in m.position_m.iter().enumerate() {
                 let field = format!("motors[{i}].position_m[{k}]");
                 let x = crate::physics::error::finite(&field, *x)?;
@@ -297,7 +316,7 @@ impl LiveConfig {
                 tilt_x_rad: m.tilt_deg[0].to_radians(),
                 tilt_y_rad: m.tilt_deg[1].to_radians(),
                 spin: m.spin,
-                propeller: prop.clone(),
+                propeller: prop,
                 state: m.state(),
                 servo: m.servo,
             });
@@ -333,10 +352,33 @@ impl LiveConfig {
 
     /// A configuration from a scenario file: its vehicle as written (every
     /// motor's position, tilts, spin, state and servo, up to
-    /// [`MAX_APP_MOTORS`]), options, wind and speeds. The app turns every
-    /// motor on the APC 9x4.5MR table.
+    /// [`MAX_APP_MOTORS`]), options, wind and speeds. Every motor's
+    /// propeller must be a shipped table at its own diameter.
     pub fn from_scenario(sc: &crate::physics::run::Scenario) -> Result<LiveConfig, AppError> {
         let v = &sc.vehicle;
+        for (i, m) in v.motors.iter().enumerate() {
+            let p = &m.propeller;
+            let field = format!("motors[{i}].propeller");
+            match crate::formats::propeller_library::entry(&p.name) {
+                Some(e) if p.diameter_m.to_bits() != e.diameter_m.to_bits() => {
+                    return Err(AppError::field(
+                        format!("{field}.diameter_m"),
+                        format!(
+                            "the app flies `{}` at its own {} m, got {} m",
+                            e.id, e.diameter_m, p.diameter_m
+                        ),
+                    ))
+                }
+                Some(_) => {}
+                None => {
+                    return Err(AppError::field(
+                        field,
+                        "the app flies the shipped tables (`data = \"apc-SIZE\"`), \
+                         not a table file or constant coefficients",
+                    ))
+                }
+            }
+        }
         let mut config = LiveConfig::from_vehicle(v);
         config.options = OptionsConfig {
             model: v.options,

@@ -19,6 +19,7 @@ pub mod present;
 pub mod sections;
 pub mod share;
 pub mod style;
+pub mod tables;
 pub mod view;
 pub mod wire;
 
@@ -213,6 +214,7 @@ impl TiltlabApp {
             following: false,
             ctx: cc.egui_ctx.clone(),
         };
+        app.live.tables.ctx = Some(cc.egui_ctx.clone());
         if options.restore {
             if let Some(session) = cc
                 .storage
@@ -318,6 +320,9 @@ impl TiltlabApp {
         s.show(ui, "Frame geometry (top view)", false, |ui| {
             panels::geometry::geometry_ui(ui, &mut self.live)
         });
+        s.show(ui, "Propellers (CT, CP)", false, |ui| {
+            panels::propeller::propeller_ui(ui, &mut self.live)
+        });
         s.show(ui, "Control effectiveness", false, |ui| {
             effectiveness::effectiveness_ui(ui, &self.live);
             ui.separator();
@@ -370,6 +375,7 @@ impl eframe::App for TiltlabApp {
         }
         self.frames += 1;
         self.take_dropped_files(ui.ctx());
+        self.poll_tables();
         self.update_fragment();
 
         let window = ui.max_rect();
@@ -470,19 +476,7 @@ impl eframe::App for TiltlabApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        let session = Session {
-            config: self.live.config.clone(),
-            camera: self.camera,
-            scene: self.scene,
-            gains: self.live.gains.clone(),
-            ui_scale: Some(self.ctx.zoom_factor()),
-            welcome_seen: self.welcome_seen,
-            lessons: self.lessons.progress.clone(),
-            sequences: crate::formats::scenario::SequenceTables::from_sequences(
-                &self.live.sequences,
-            ),
-        };
-        eframe::set_value(storage, STORAGE_KEY, &session);
+        eframe::set_value(storage, STORAGE_KEY, &self.session());
     }
 
     fn auto_save_interval(&self) -> std::time::Duration {

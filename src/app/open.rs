@@ -3,6 +3,7 @@
 //! files, dropped files, the saved session.
 
 use super::error::AppError;
+use super::tables::{missing_for, missing_in, Waiting};
 use super::{config::LiveConfig, platform, share, Session, TiltlabApp};
 use crate::physics::Scenario;
 
@@ -33,6 +34,12 @@ impl TiltlabApp {
             }
         };
         let config = LiveConfig::from_fragment(fragment);
+        if let Ok(Some(c)) = &config {
+            let missing = missing_for(c);
+            if (self.live.tables).defer(&missing, Waiting::Fragment(fragment.to_owned())) {
+                return;
+            }
+        }
         // The link's sequences are read and checked against the vehicle they
         // will fly on before anything opens (None: the link has none).
         let mut sequences = None;
@@ -133,6 +140,13 @@ impl TiltlabApp {
 
     /// Opens a dropped or chosen scenario file.
     pub fn open_scenario_text(&mut self, name: &str, text: &str) {
+        let waiting = Waiting::Scenario {
+            name: name.to_owned(),
+            text: text.to_owned(),
+        };
+        if self.live.tables.defer(&missing_in(text), waiting) {
+            return;
+        }
         let scenario = crate::formats::scenario::ScenarioFile::from_toml(text)
             .and_then(|f| f.to_scenario(None))
             .map_err(AppError::from);
@@ -171,6 +185,15 @@ impl TiltlabApp {
     }
 
     pub(super) fn restore(&mut self, s: Session) {
+        if let Ok(json) = serde_json::to_string(&s) {
+            if self
+                .live
+                .tables
+                .defer(&missing_for(&s.config), Waiting::Session(json))
+            {
+                return;
+            }
+        }
         self.welcome_seen = s.welcome_seen;
         self.lessons.progress = s.lessons;
         self.help.open = !s.welcome_seen;
@@ -199,6 +222,59 @@ impl TiltlabApp {
                     "the saved session was refused ({e}); started fresh"
                 ))
             }
+        }
+    }
+
+    /// What is saved: the session now (or the saved one as it was, while
+    /// it waits for its propeller tables).
+    pub(super) fn session(&self) -> Session {
+        if let Some(s) = (self.live.tables.waiting_session())
+            .and_then(|json| serde_json::from_str::<Session>(json).ok())
+        {
+            return s;
+        }
+        Session {
+            config: self.live.config.clone(),
+            camera: self.camera,
+            scene: self.scene,
+            gains: self.live.gains.clone(),
+            ui_scale: Some(self.ctx.zoom_factor()),
+            welcome_seen: self.welcome_seen,
+            lessons: self.lessons.progress.clone(),
+            sequences: crate::formats::scenario::SequenceTables::from_sequences(
+                &self.live.sequences,
+            ),
+        }
+    }
+
+    /// Carries out what waited for propeller tables once they have arrived
+    /// (a table that could not be fetched is said, naming its file).
+    pub(super) fn poll_tables(&mut self) {
+        let (ready, errors) = self.live.tables.poll();
+        for w in ready {
+            match w {
+                Waiting::Edit(c) => crate::app::panels::geometry::edit(&mut self.live, c, true),
+                Waiting::Open(c) => {
+                    self.open_config("the configuration", Ok(c));
+                }
+                Waiting::Patch(json) => {
+                    if let Err(e) = self.live.apply_patch_json(&json) {
+                        self.live.notice = Some(format!("setConfig: {e}"));
+                    }
+                }
+                Waiting::Fragment(f) => self.open_fragment(&f),
+                Waiting::Scenario { name, text } => self.open_scenario_text(&name, &text),
+                Waiting::Session(json) => match serde_json::from_str::<Session>(&json) {
+                    Ok(s) => self.restore(s),
+                    Err(e) => self.live.notice = Some(format!("the saved session: {e}")),
+                },
+            }
+        }
+        if !errors.is_empty() {
+            self.live.notice = Some(format!(
+                "propeller table not fetched: {}; kept the current configuration",
+                errors.join("; ")
+            ));
         }
     }
 

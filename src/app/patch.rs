@@ -36,7 +36,7 @@ pub struct MotorPatch {
     pub stuck_rpm: Option<f64>,
     #[serde(default)]
     pub servo: Option<Servo>,
-    /// Only the paper's 9x4.5MR table is flown in the app; any other name is refused.
+    /// A shipped table, `apc-SIZE` (default the paper's `apc-9x4.5mr`).
     #[serde(default)]
     pub propeller: Option<String>,
 }
@@ -50,6 +50,8 @@ pub struct ConfigPatch {
     pub preset: Option<PresetChoice>,
     /// Replaces every motor (commands at the base speed).
     pub motors: Option<Vec<MotorPatch>>,
+    /// Every motor's propeller, a shipped table (`apc-SIZE`).
+    pub propeller: Option<String>,
     /// Per-motor `[beta_x, beta_y]`, deg.
     pub tilt_deg: Option<Vec<[f64; 2]>>,
     /// Per-motor speed commands, rpm.
@@ -110,16 +112,7 @@ impl ConfigPatch {
             }
             for (i, m) in motors.iter().enumerate() {
                 if let Some(p) = &m.propeller {
-                    if p != crate::formats::propeller_csv::APC_9X45MR_KEY {
-                        return Err(AppError::field(
-                            format!("motors[{i}].propeller"),
-                            format!(
-                                "the app flies `{}` only, got `{}`",
-                                crate::formats::propeller_csv::APC_9X45MR_KEY,
-                                p.chars().take(40).collect::<String>()
-                            ),
-                        ));
-                    }
+                    check_propeller(&format!("motors[{i}].propeller"), p)?;
                 }
             }
             config.motors = motors
@@ -132,8 +125,18 @@ impl ConfigPatch {
                     failed: m.failed,
                     stuck_rpm: m.stuck_rpm,
                     servo: m.servo,
+                    propeller: m
+                        .propeller
+                        .clone()
+                        .unwrap_or_else(crate::app::config::default_propeller),
                 })
                 .collect();
+        }
+        if let Some(p) = &self.propeller {
+            check_propeller("propeller", p)?;
+            for m in &mut config.motors {
+                m.propeller.clone_from(p);
+            }
         }
         let n = config.motors.len();
         let check_len = |field: &str, len: usize| {
@@ -235,4 +238,19 @@ impl LiveConfig {
         }
         Some(c)
     }
+}
+
+/// A propeller id must name a shipped table (`field` names it in the error).
+fn check_propeller(field: &str, id: &str) -> Result<(), AppError> {
+    if crate::formats::propeller_library::entry(id).is_some() {
+        return Ok(());
+    }
+    Err(AppError::field(
+        field,
+        format!(
+            "unknown propeller table `{}`; known: {}",
+            id.chars().take(40).collect::<String>(),
+            crate::formats::propeller_library::known_ids()
+        ),
+    ))
 }

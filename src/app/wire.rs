@@ -27,6 +27,8 @@ pub(crate) struct MotorWire {
     stuck_rpm: Option<f64>,
     #[serde(default)]
     servo: Option<Servo>,
+    #[serde(default = "crate::app::config::default_propeller")]
+    propeller: String,
 }
 
 /// Marks a motor read without a position (filled in from the layout by [`LiveConfig`]).
@@ -43,6 +45,7 @@ impl TryFrom<MotorWire> for MotorConfig {
             failed: w.failed,
             stuck_rpm: w.stuck_rpm,
             servo: w.servo,
+            propeller: w.propeller,
         })
     }
 }

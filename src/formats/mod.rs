@@ -12,6 +12,7 @@ pub mod per3;
 pub mod propeller_csv;
 pub mod propeller_library;
 pub mod px4;
+pub mod uiuc;
 // Shared CSV pieces (lines, header, numbers, comments).
 pub mod run_csv;
 pub mod scenario;

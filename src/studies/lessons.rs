@@ -21,12 +21,13 @@ use crate::studies::experiments::Experiment;
 pub use crate::studies::quantities::{Quantity, QUANTITIES};
 
 /// The side panel's sections, by the names a lesson (and a share link) opens.
-pub const SECTION_NAMES: [&str; 15] = [
+pub const SECTION_NAMES: [&str; 16] = [
     "Flight mode",
     "Manoeuvres (paper, from trim)",
     "Motor speeds",
     "Tilts and spins",
     "Frame geometry (top view)",
+    "Propellers (CT, CP)",
     "Vehicle",
     "Control effectiveness",
     "Why it turns (moment parts)",

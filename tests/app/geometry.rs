@@ -199,7 +199,7 @@ fn set_config_motors_replaces_the_vehicle_and_get_state_reports_each_motor() {
             "motors[0].spin",
         ),
         (
-            r#"{"motors": [{"position_m": [0, 0, 0], "spin": "cw", "propeller": "apc-10x4.7sf"}]}"#,
+            r#"{"motors": [{"position_m": [0, 0, 0], "spin": "cw", "propeller": "apc-99x9"}]}"#,
             "motors[0].propeller",
         ),
         (r#"{"failed": [true]}"#, "failed"),

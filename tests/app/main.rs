@@ -16,6 +16,7 @@ mod live_sim;
 mod panel_fit;
 #[cfg(not(target_arch = "wasm32"))]
 mod present;
+mod propellers;
 #[cfg(not(target_arch = "wasm32"))]
 mod render_scene;
 mod sequences;

@@ -55,19 +55,22 @@ fn a_scenario_file_opens_in_the_app() {
     let config = LiveConfig::from_scenario(&sc).unwrap();
     assert_eq!(config.preset.map_or("custom", |p| p.key()), "dihedral");
     let hexa = tiltlab::formats::scenario::ScenarioFile::from_toml(include_str!(
-        "../../scenarios/issue_example.toml"
+        "../../scenarios/hexa_motor_failure.toml"
     ))
     .unwrap()
     .to_scenario(None)
     .unwrap();
     // Any vehicle opens as written, up to 16 motors.
-    let mut five = hexa.clone();
-    let mut extra = five.vehicle.motors[0].clone();
+    let c = LiveConfig::from_scenario(&hexa).unwrap();
+    assert_eq!(c.motors.len(), 6);
+    assert_eq!(c.motors[1].position_m, [0.0, 0.282842712475, 0.0]);
+    let mut seven = hexa.clone();
+    let mut extra = seven.vehicle.motors[0].clone();
     extra.position_body_m = glam::DVec3::new(0.05, 0.3, -0.02);
-    five.vehicle.motors.push(extra);
-    let c = LiveConfig::from_scenario(&five).unwrap();
-    assert_eq!(c.motors.len(), 5);
-    assert_eq!(c.motors[4].position_m, [0.05, 0.3, -0.02]);
+    seven.vehicle.motors.push(extra);
+    let c = LiveConfig::from_scenario(&seven).unwrap();
+    assert_eq!(c.motors.len(), 7);
+    assert_eq!(c.motors[6].position_m, [0.05, 0.3, -0.02]);
     assert_eq!(c.preset, None);
     let mut many = hexa.clone();
     while many.vehicle.motors.len() < 17 {
@@ -131,7 +134,7 @@ proptest! {
     }
 
     #[test]
-    fn set_config_json_never_panics(json in r#"\{("(tilt_deg|rpm|mass_kg|preset|paused|time_scale|spin|arm_m|base_rpm|inertia_kg_m2|trim)": (-?[0-9]{1,4}(\.[0-9])?|1e308|NaN|"[a-z]{0,6}"|\[[-0-9., \[\]]{0,40}\]|true|null),? ?){0,4}\}"#) {
+    fn set_config_json_never_panics(json in r#"\{("(tilt_deg|rpm|mass_kg|preset|paused|time_scale|spin|arm_m|base_rpm|inertia_kg_m2|trim|propeller|failed)": (-?[0-9]{1,4}(\.[0-9])?|1e308|NaN|"[a-z]{0,6}"|\[[-0-9., \[\]]{0,40}\]|true|null),? ?){0,4}\}"#) {
         let mut live = LiveSim::new(Preset::Normal);
         let before = live.config.clone();
         match live.apply_patch_json(&json) {

@@ -354,3 +354,38 @@ proptest! {
         lesson(&text);
     }
 }
+
+/// UIUC's measured files: a shipped one cut, with a number swapped or a
+/// line doubled, is read or refused naming the file; never a panic.
+const UIUC_SWEEP: &str = include_str!("../../assets/propellers/uiuc/apcsf_10x4.7_rd0838_4997.txt");
+const UIUC_STATIC: &str =
+    include_str!("../../assets/propellers/uiuc/apcsf_10x4.7_static_kt0835.txt");
+
+fn uiuc(text: &str) {
+    for r in [
+        tiltlab::formats::uiuc::read_sweep(text, "sweep.txt"),
+        tiltlab::formats::uiuc::read_static(text, "static.txt"),
+    ] {
+        match r {
+            Ok(rows) => assert!(rows.iter().flatten().all(|x| x.is_finite())),
+            Err(e) => assert!(e.to_string().contains(".txt"), "{e}"),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(1000), failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn uiuc_files_with_hostile_numbers_and_cuts(k in 0usize..60, v in proptest::sample::select(NASTY), cut in 0usize..400, which in 0usize..2) {
+        let text = [UIUC_SWEEP, UIUC_STATIC][which];
+        uiuc(&swap_number(text, k, v));
+        let cut = (0..=cut.min(text.len())).rev().find(|c| text.is_char_boundary(*c)).unwrap_or(0);
+        uiuc(&text[..cut]);
+    }
+
+    #[test]
+    fn uiuc_any_text(s in "[-0-9a-zJCTPRMe. \n\t]{0,200}") {
+        uiuc(&s);
+    }
+}

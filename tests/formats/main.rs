@@ -11,3 +11,4 @@ mod propeller_library;
 mod px4;
 mod replay;
 mod scenario_files;
+mod uiuc;

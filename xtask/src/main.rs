@@ -303,6 +303,23 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
             }
         }
     }
+    // The propeller tables the web build fetches when one is first chosen
+    // (not part of the page's download).
+    let props = dist.join("assets/propellers");
+    std::fs::create_dir_all(&props).map_err(|e| format!("{}: {e}", props.display()))?;
+    let mut fetched = 0;
+    for e in std::fs::read_dir(root.join("assets/propellers"))
+        .map_err(|e| format!("assets/propellers: {e}"))?
+        .flatten()
+    {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with("apc_") && name.ends_with(".csv") {
+            std::fs::copy(e.path(), props.join(&name))
+                .map_err(|err| format!("{}: {err}", e.path().display()))?;
+            fetched += 1;
+        }
+    }
+    eprintln!("xtask: {fetched} propeller tables in dist/assets/propellers (fetched when chosen)");
     // What the page downloads.
     let mut total = 0;
     let mut total_gz = 0;
@@ -311,6 +328,7 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
         .map_err(|e| e.to_string())?
         .flatten()
         .map(|e| e.path())
+        .filter(|p| p.is_file())
         .collect();
     files.sort();
     for p in files {
@@ -401,6 +419,7 @@ fn content_type(path: &Path) -> &'static str {
         "png" => "image/png",
         "svg" => "image/svg+xml",
         "toml" => "text/plain; charset=utf-8",
+        "csv" => "text/csv; charset=utf-8",
         _ => "application/octet-stream",
     }
 }

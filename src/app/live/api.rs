@@ -1,6 +1,7 @@
 //! The embedding API's side of the live simulation: `setConfig` patches,
 //! `getState()` (a [`LiveState`], serialised), and the scenario download.
 
+use crate::app::tables::Waiting;
 use serde::Serialize;
 
 use crate::app::config::ConfigPatch;
@@ -118,6 +119,11 @@ pub struct LiveState {
     /// The available control authority index at hover (Du et al. 2015) of
     /// the vehicle with its failed motors out, at the app's 10000 rpm.
     pub acai: Option<AcaiView>,
+    /// The hover speeds of the current vehicle, rpm (None where it has no trim).
+    pub trim_rpm: Option<Vec<f64>>,
+    /// Propeller tables being fetched (the web build's, when first chosen);
+    /// what asked for them waits.
+    pub fetching: Vec<&'static str>,
 }
 
 /// One motor in `getState().motors`.
@@ -126,7 +132,7 @@ pub struct MotorView {
     pub position_m: [f64; 3],
     pub tilt_deg: [f64; 2],
     pub spin: Spin,
-    pub propeller: &'static str,
+    pub propeller: String,
     pub failed: bool,
     pub stuck_rpm: Option<f64>,
     pub servo: Option<crate::physics::Servo>,
@@ -178,12 +184,14 @@ impl LiveSim {
                     position_m: m.position_m,
                     tilt_deg: m.tilt_deg,
                     spin: m.spin,
-                    propeller: crate::formats::propeller_csv::APC_9X45MR_KEY,
+                    propeller: m.propeller.clone(),
                     failed: m.failed,
                     stuck_rpm: m.stuck_rpm,
                     servo: m.servo,
                 })
                 .collect(),
+            trim_rpm: self.main.trim().ok().map(<[f64]>::to_vec),
+            fetching: self.tables.in_flight(),
             acai: {
                 let v = self.vehicle();
                 let env = self.environment();
@@ -260,6 +268,10 @@ impl LiveSim {
         let patch = ConfigPatch::from_json(json)?;
         let mut config = self.config.clone();
         patch.apply_to(&mut config)?;
+        let missing = crate::app::tables::missing_for(&config);
+        if self.tables.defer(&missing, Waiting::Patch(json.to_owned())) {
+            return Ok(());
+        }
         let sticks = match patch.sticks {
             Some(st) => {
                 for (k, v) in st.iter().enumerate() {

@@ -1,11 +1,14 @@
-//! Undo and redo of configuration edits (Ctrl+Z, Ctrl+Shift+Z and the
-//! geometry section's buttons). Only edits made through
-//! [`LiveSim::edit_config`] are kept: a manoeuvre giving its settings back
-//! or a lesson step setting a vehicle are not edits of the user's.
+//! Configuration edits and openings, and undo and redo of the edits
+//! (Ctrl+Z, Ctrl+Shift+Z and the geometry section's buttons). Only edits
+//! made through [`LiveSim::edit_config`] are kept: a manoeuvre giving its
+//! settings back or a lesson step setting a vehicle are not edits of the
+//! user's. Either waits, where the web build has not got a propeller table
+//! the configuration names, until it has been fetched.
 
 use crate::app::config::LiveConfig;
 use crate::app::error::AppError;
 use crate::app::live::LiveSim;
+use crate::app::tables::{missing_for, Waiting};
 
 /// How many edits undo remembers.
 pub const MAX_UNDO: usize = 100;
@@ -45,9 +48,34 @@ impl LiveSim {
         if config == self.config {
             return Ok(());
         }
+        for m in &config.motors {
+            self.tables.retry(&m.propeller);
+        }
+        if self
+            .tables
+            .defer(&missing_for(&config), Waiting::Edit(config.clone()))
+        {
+            return Ok(());
+        }
         let before = self.config.clone();
         self.set_config(config)?;
         self.history.push(before);
+        Ok(())
+    }
+
+    /// Replaces the configuration as a whole (a share link, a file, a saved
+    /// session) and flies it from rest. The time scale, the controller gains,
+    /// the flight mode (where the controller can fly the new geometry) and
+    /// the compared configurations stay. A refused one changes nothing.
+    pub fn open(&mut self, config: LiveConfig) -> Result<(), AppError> {
+        if self
+            .tables
+            .defer(&missing_for(&config), Waiting::Open(config.clone()))
+        {
+            return Ok(());
+        }
+        self.set_config(config)?;
+        self.reset();
         Ok(())
     }
 

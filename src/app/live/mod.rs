@@ -58,6 +58,8 @@ pub struct LiveSim {
     pub config: LiveConfig,
     /// Configuration edits to undo and redo.
     pub history: history::ConfigHistory,
+    /// Propeller tables being fetched, and what waits for them.
+    pub tables: crate::app::tables::TableFetches,
     pub paused: bool,
     /// 0.1 .. 4.
     pub time_scale: f64,
@@ -141,6 +143,7 @@ impl LiveSim {
             sequence_play: None,
             sequence_peaks_rad_s: None,
             history: history::ConfigHistory::default(),
+            tables: crate::app::tables::TableFetches::default(),
         };
         s.reset();
         Ok(s)
@@ -220,16 +223,6 @@ impl LiveSim {
             }
             Err(e) => self.notice = Some(e.to_string()),
         }
-    }
-
-    /// Replaces the configuration as a whole (a share link, a file, a saved
-    /// session) and flies it from rest. The time scale, the controller gains,
-    /// the flight mode (where the controller can fly the new geometry) and
-    /// the compared configurations stay. A refused one changes nothing.
-    pub fn open(&mut self, config: LiveConfig) -> Result<(), AppError> {
-        self.set_config(config)?;
-        self.reset();
-        Ok(())
     }
 
     /// Applies an edited configuration; the physics sees it from the next step.

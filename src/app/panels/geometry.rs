@@ -73,9 +73,10 @@ fn partners(start: &[[f64; 3]], i: usize, mirror: Mirror) -> Vec<(usize, [f64; 2
         .collect()
 }
 
-/// After a geometry edit: the new trim's speeds where one exists, so the
-/// vehicle hovers on as it is reshaped.
-fn edit(live: &mut LiveSim, mut config: LiveConfig, remember: bool) {
+/// Applies an edit of the vehicle (undoable when `remember`) and sets the
+/// commands to the new vehicle's trim where one exists, so the vehicle
+/// hovers on as it is reshaped.
+pub fn edit(live: &mut LiveSim, mut config: LiveConfig, remember: bool) {
     config.classify();
     let done = if remember {
         live.edit_config(config)
@@ -359,6 +360,12 @@ fn motor_rows(ui: &mut egui::Ui, live: &mut LiveSim) {
         .clicked()
     {
         let spin = config.motors.last().map_or(Spin::Cw, |m| m.spin.reversed());
+        let propeller = config
+            .motors
+            .last()
+            .map_or_else(crate::app::config::default_propeller, |m| {
+                m.propeller.clone()
+            });
         config.motors.push(MotorConfig {
             position_m: [0.15, 0.0, 0.0],
             tilt_deg: [0.0, 0.0],
@@ -367,6 +374,7 @@ fn motor_rows(ui: &mut egui::Ui, live: &mut LiveSim) {
             failed: false,
             stuck_rpm: None,
             servo: None,
+            propeller,
         });
     }
     if config != before {

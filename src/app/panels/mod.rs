@@ -11,6 +11,7 @@ pub mod mixer;
 pub mod moments;
 pub mod motors;
 pub mod plots;
+pub mod propeller;
 pub mod px4;
 pub mod sequences;
 pub mod sweep;

@@ -135,3 +135,11 @@ impl FilePicker {
         keep
     }
 }
+
+/// Reads `path` (relative to the repository, where the site's files come
+/// from) as text, then calls `done`. Natively every propeller table is
+/// built in, so the app asks for none; this keeps the two targets alike.
+pub fn fetch_text(path: &'static str, done: impl FnOnce(Result<String, String>) + 'static) {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    done(std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display())));
+}

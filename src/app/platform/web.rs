@@ -194,3 +194,23 @@ impl FilePicker {
         false
     }
 }
+
+/// Fetches `path` (relative to the page) as text, then calls `done`.
+pub fn fetch_text(path: &'static str, done: impl FnOnce(Result<String, String>) + 'static) {
+    use wasm_bindgen_futures::JsFuture;
+    wasm_bindgen_futures::spawn_local(async move {
+        let js = |e: JsValue| format!("{e:?}");
+        let result = async {
+            let w = web_sys::window().ok_or("no window")?;
+            let resp = JsFuture::from(w.fetch_with_str(path)).await.map_err(js)?;
+            let resp: web_sys::Response = resp.dyn_into().map_err(js)?;
+            if !resp.ok() {
+                return Err(format!("HTTP {} {}", resp.status(), resp.status_text()));
+            }
+            let text = JsFuture::from(resp.text().map_err(js)?).await.map_err(js)?;
+            text.as_string().ok_or_else(|| "not text".to_owned())
+        }
+        .await;
+        done(result);
+    });
+}
