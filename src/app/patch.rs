@@ -58,7 +58,8 @@ pub struct ConfigPatch {
     pub rpm: Option<Vec<f64>>,
     pub base_rpm: Option<f64>,
     pub spin: Option<Vec<Spin>>,
-    /// Per-motor: `true` fails the motor, `false` makes it work again.
+    /// Per-motor: `true` fails the motor, `false` makes it work again (a
+    /// stuck motor too).
     pub failed: Option<Vec<bool>>,
     pub mass_kg: Option<f64>,
     pub inertia_kg_m2: Option<[f64; 3]>,
@@ -163,11 +164,10 @@ impl ConfigPatch {
         }
         if let Some(f) = &self.failed {
             check_len("failed", f.len())?;
+            // Either way the motor is no longer stuck: failed, or working again.
             for (m, f) in config.motors.iter_mut().zip(f) {
                 m.failed = *f;
-                if *f {
-                    m.stuck_rpm = None;
-                }
+                m.stuck_rpm = None;
             }
         }
         if let Some(b) = self.base_rpm {

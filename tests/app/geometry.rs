@@ -226,6 +226,13 @@ fn the_tricopter_trims_its_tail_servo_and_rests_banked_at_the_solved_attitude() 
     assert!(tail.abs() > 0.5 && tail.abs() < 10.0, "tail {tail}");
     let e = live.state().euler_rad();
     assert!(e.roll.abs() > 1e-3, "banked: {e:?}");
+    // The geometry section says what the trim solved.
+    open_geometry(&mut h);
+    let said = format!(
+        "; M2 servo βx {tail:.2}° (solved); hovers at roll {:.2}°",
+        e.roll.to_degrees()
+    );
+    h.get_by_label_contains(&said);
     // It hovers still there (open loop, a second).
     h.state_mut().live.paused = false;
     for _ in 0..10 {
@@ -238,4 +245,64 @@ fn the_tricopter_trims_its_tail_servo_and_rests_banked_at_the_solved_attitude() 
         "{:?}",
         s.velocity_nav_m_s
     );
+}
+
+/// A vehicle beyond the sliders' ranges (a 2 m, 8 kg frame with 60 deg
+/// tilts, from a file or a link) is kept as it is while the sections show
+/// their sliders, and when another slider of the same section is moved:
+/// only what the user drags is clamped.
+#[test]
+fn values_beyond_a_sliders_range_are_not_clamped_by_showing_it() {
+    let mut h = harness();
+    settle(&mut h);
+    let mut big = h.state().live.config.clone();
+    big.set_radius_m(2.0);
+    big.mass_kg = 8.0;
+    big.motors[1].tilt_deg = [60.0, 0.0];
+    h.state_mut().live.open(big.clone()).unwrap();
+    let names: Vec<String> = tiltlab::app::sections::SECTIONS
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    h.state_mut().sections.set_open(&names);
+    settle(&mut h);
+    // The sliders show the values as they are.
+    let shown = format!("{:?}", h.get_all_by_label("mass kg").next().unwrap());
+    assert!(shown.contains("numeric_value: 8.0"), "{shown}");
+    // Another slider of the Vehicle section and of the tilts moved.
+    h.get_all_by_label("Ixx kg m²")
+        .next()
+        .unwrap()
+        .set_value_accesskit(0.02);
+    settle(&mut h);
+    h.get_all_by_label("M1 βx°")
+        .next()
+        .unwrap()
+        .set_value_accesskit(5.0);
+    settle(&mut h);
+    let now = &h.state().live.config;
+    assert_eq!(now.inertia_kg_m2[0], 0.02, "the edit went in");
+    assert_eq!(now.motors[0].tilt_deg[0], 5.0, "the edit went in");
+    assert_eq!(now.mass_kg, 8.0);
+    assert_eq!(now.motors[1].tilt_deg, [60.0, 0.0]);
+    assert!((now.radius_m() - 2.0).abs() < 1e-9, "{}", now.radius_m());
+}
+
+/// `setConfig({failed: [...]})`: `true` fails a motor, `false` makes it
+/// work again, a stuck one too.
+#[test]
+fn set_config_failed_false_makes_a_stuck_motor_work_again() {
+    let mut live = tiltlab::app::live::LiveSim::new(tiltlab::physics::presets::Preset::Normal);
+    let mut c = live.config.clone();
+    c.motors[2].stuck_rpm = Some(5200.0);
+    live.open(c).unwrap();
+    assert_eq!(
+        live.vehicle().motors[2].state,
+        tiltlab::physics::MotorState::Stuck { rpm: 5200.0 }
+    );
+    live.apply_patch_json(r#"{"failed": [true, false, false, false]}"#)
+        .unwrap();
+    assert!(live.config.motors[0].failed);
+    assert_eq!(live.config.motors[2].stuck_rpm, None);
+    assert!(live.vehicle().motors[2].state == tiltlab::physics::MotorState::Working);
 }

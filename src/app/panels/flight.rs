@@ -238,7 +238,13 @@ fn gains_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     }
     let mut one =
         |ui: &mut egui::Ui, label: &str, v: &mut f64, range: std::ops::RangeInclusive<f64>| {
-            changed |= ui.add(egui::Slider::new(v, range).text(label)).changed();
+            changed |= ui
+                .add(
+                    egui::Slider::new(v, range)
+                        .text(label)
+                        .clamping(crate::app::panels::KEEP),
+                )
+                .changed();
         };
     one(ui, "climb P 1/s", &mut g.climb_p_per_s, 0.0..=20.0);
     one(ui, "climb I 1/s²", &mut g.climb_i_per_s2, 0.0..=20.0);

@@ -94,6 +94,39 @@ pub fn edit(live: &mut LiveSim, mut config: LiveConfig, remember: bool) {
     }
 }
 
+/// What the trim of this geometry is: the hover speeds, and where a servo
+/// trim solved them, the servo angles and the hover attitude; or why there
+/// is none (with the residual), in red.
+fn trim_line(ui: &mut egui::Ui, live: &LiveSim) {
+    let text = match live.main.trim_solution() {
+        Ok(t) => {
+            let rpm: Vec<String> = t.rpm.iter().map(|r| format!("{r:.0}")).collect();
+            let mut line = format!("trim: {} rpm", rpm.join(", "));
+            if t.solved_servos {
+                for (i, m) in live.config.motors.iter().enumerate() {
+                    if let (Some(servo), Some(tilt)) = (m.servo, t.tilt_deg.get(i)) {
+                        let (name, k) = match servo {
+                            crate::physics::Servo::BetaX => ("βx", 0),
+                            crate::physics::Servo::BetaY => ("βy", 1),
+                        };
+                        line += &format!("; M{} servo {name} {:.2}° (solved)", i + 1, tilt[k]);
+                    }
+                }
+                line += &format!(
+                    "; hovers at roll {:.2}°, pitch {:.2}° (solved)",
+                    t.roll_rad.to_degrees(),
+                    t.pitch_rad.to_degrees()
+                );
+            }
+            RichText::new(line).small()
+        }
+        Err(e) => RichText::new(format!("no trim: {e}"))
+            .small()
+            .color(crate::app::panels::RED),
+    };
+    ui.add(egui::Label::new(text).wrap());
+}
+
 /// The section's body.
 pub fn geometry_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     help(
@@ -101,6 +134,7 @@ pub fn geometry_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
         "Seen from above, front up. Drag a motor (5 mm snap, hold Shift for free); \
          right-click or double-click one to fail or restore it.",
     );
+    trim_line(ui, live);
     let mirror_id = egui::Id::unique("tiltlab-mirror");
     let mut mirror: Mirror = ui.data(|d| d.get_temp(mirror_id)).unwrap_or_default();
     ui.horizontal_wrapped(|ui| {

@@ -33,6 +33,12 @@ pub fn help(ui: &mut egui::Ui, text: impl Into<String>) -> egui::Response {
     ui.label(RichText::new(text).color(Color32::from_gray(185)))
 }
 
+/// How the sliders clamp: only what the user drags or types. A value from a
+/// file, a link or the saved session beyond a slider's range is kept as it
+/// is (egui's default would clamp it the moment the slider is shown, and so
+/// change the user's configuration without a word).
+pub const KEEP: egui::SliderClamping = egui::SliderClamping::Edits;
+
 /// A slider that moves a tenth as fast while Shift is held (fine adjustment).
 pub fn fine_slider(
     ui: &mut egui::Ui,
@@ -44,7 +50,7 @@ pub fn fine_slider(
     let fine = ui.input(|i| i.modifiers.shift);
     let width = f64::from(ui.spacing().slider_width).max(1.0);
     let (lo, hi) = (*range.start(), *range.end());
-    let mut response = ui.add(egui::Slider::new(value, range).text(text));
+    let mut response = ui.add(egui::Slider::new(value, range).text(text).clamping(KEEP));
     if fine && response.dragged() {
         let per_px = (hi - lo) / width;
         let fine_value = (before + f64::from(response.drag_delta().x) * per_px * 0.1).clamp(lo, hi);

@@ -4,7 +4,7 @@
 use egui::{Color32, RichText};
 
 use crate::app::live::{LiveSim, WATCH_AFTER_INPUT_S};
-use crate::app::panels::{fine_slider, help, RED};
+use crate::app::panels::{fine_slider, help, KEEP, RED};
 use crate::app::sections::Sections;
 
 /// The two tilt angles of a motor: their symbol and what they mean.
@@ -212,20 +212,21 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim, sections: &mut Sections) {
         });
     sections.show(ui, "Vehicle", false, |ui| {
         changed |= ui
-            .add(egui::Slider::new(&mut config.mass_kg, 0.2..=5.0).text("mass kg"))
+            .add(egui::Slider::new(&mut config.mass_kg, 0.2..=5.0).text("mass kg").clamping(KEEP))
             .changed();
         for (k, axis) in ["Ixx", "Iyy", "Izz"].iter().enumerate() {
             changed |= ui
                 .add(
                     egui::Slider::new(&mut config.inertia_kg_m2[k], 0.001..=0.1)
                         .logarithmic(true)
+                        .clamping(KEEP)
                         .text(format!("{axis} kg m²")),
                 )
                 .changed();
         }
         let mut radius = config.radius_m();
         if ui
-            .add(egui::Slider::new(&mut radius, 0.05..=1.0).text("size m"))
+            .add(egui::Slider::new(&mut radius, 0.05..=1.0).text("size m").clamping(KEEP))
             .on_hover_text("the farthest motor's distance from the centre of gravity; scales every motor's position")
             .changed()
         {
@@ -243,7 +244,7 @@ pub fn edit_ui(ui: &mut egui::Ui, live: &mut LiveSim, sections: &mut Sections) {
                                   text: &str,
                                   hint: &str| {
                     changed |= ui
-                        .add(egui::Slider::new(v, r).text(text))
+                        .add(egui::Slider::new(v, r).text(text).clamping(KEEP))
                         .on_hover_text(hint)
                         .changed();
                 };
