@@ -15,7 +15,9 @@ use crate::physics::vehicle::{Options, Servo, Spin};
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct MotorWire {
-    #[serde(default)]
+    // Read as the bare array it is written as (RON, eframe's session
+    // format, wants `Some(..)` around an `Option`).
+    #[serde(default, deserialize_with = "present")]
     position_m: Option<[f64; 3]>,
     tilt_deg: [f64; 2],
     spin: Spin,
@@ -154,4 +156,11 @@ pub(crate) mod preset_or_custom {
             .map(Some)
             .map_err(|e| serde::de::Error::custom(format!("{e} or \"{CUSTOM}\"")))
     }
+}
+
+/// A value that is there (its key given): `Some` of it.
+fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
 }

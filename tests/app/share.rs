@@ -289,3 +289,27 @@ fn a_hostile_view_is_refused_by_name() {
         .to_string();
     assert!(e.contains("&view="), "{e}");
 }
+
+/// The saved session is stored by eframe as RON: every kind of
+/// configuration (options, a frame, failed, stuck, servo and propeller
+/// motors) must come back from it as it was, or a reload starts fresh.
+#[test]
+fn configurations_round_trip_through_the_session_format() {
+    let mut live = LiveSim::new(Preset::VTail);
+    live.apply_patch_json(r#"{"tilt_deg": [[0,0],[17,0],[0,0],[-17,0]]}"#)
+        .unwrap();
+    let mut configs = vec![live.config.clone()];
+    live.apply_patch_json(r#"{"preset": "tricopter", "trim": true, "options": {"motor_time_constant_s": 0.02, "wind_nav_m_s": [1, 0, 0]}}"#)
+        .unwrap();
+    live.apply_patch_json(r#"{"propeller": "apc-10x4.7sf", "failed": [false, false, true]}"#)
+        .unwrap();
+    configs.push(live.config.clone());
+    let mut stuck = LiveConfig::preset(Preset::Normal);
+    stuck.motors[1].stuck_rpm = Some(5100.0);
+    configs.push(stuck);
+    for c in configs {
+        let text = ron::ser::to_string(&c).unwrap();
+        let back: LiveConfig = ron::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+        assert_eq!(back, c, "{text}");
+    }
+}

@@ -296,7 +296,9 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   }
 
   // The same control under another row label or index (a row whose label changed).
-  const sameControl = (k) => k.split('|').filter((_, i) => i !== 2 && i !== 4).join('|');
+  // The same control of another motor counts too (M6's slider when a
+  // six-motor frame was shown for a while and M1's was pressed).
+  const sameControl = (k) => k.split('|').filter((_, i) => i !== 2 && i !== 4).join('|').replace(/\bM\d+\b/g, 'M#');
   const skipReason = (c) => SKIP.find((s) => s.role === c.role && (!s.label || s.label === c.label) && (!s.prefix || (c.label || '').startsWith(s.prefix)))?.reason;
   // Radios pressed earlier and now off: pressing one again may enable controls
   // that a mode disabled (the motor sliders under the stabilised mode).

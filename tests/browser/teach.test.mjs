@@ -70,7 +70,15 @@ test('the moment-parts section draws its bars, and the parts add to the total', 
   // The thrust lever's colour (moments.rs MECHANISM_COLOURS[0]): only text before the bars.
   const before = await sidePanelPixels([240, 170, 60]);
   await clickControl(page, 'Why it turns (moment parts)');
-  await findControl(page, 'by motor');
+  // The bars are under the section's mode row: scrolled up into view, as a reader does.
+  for (let i = 0; i < 30; i++) {
+    const row = await findControl(page, 'by motor');
+    const y = (row.rect[1] + row.rect[3]) / 2;
+    if (y > 100 && y < 300) break;
+    await page.mouse.move(100, 400);
+    await page.mouse.wheel(0, Math.max(-300, Math.min(300, y - 200)));
+    await sleep(200);
+  }
   await sleep(300);
   const bars = await sidePanelPixels([240, 170, 60]);
   console.log('lever-coloured pixels in the side panel', { before, bars });

@@ -216,10 +216,22 @@ fn check_bindgen_pin(root: &Path) -> Result<(), String> {
     }
 }
 
-fn gzip_len(bytes: &[u8]) -> std::io::Result<usize> {
+fn gzip(bytes: &[u8]) -> std::io::Result<Vec<u8>> {
     let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
     e.write_all(bytes)?;
-    Ok(e.finish()?.len())
+    e.finish()
+}
+
+/// Brotli at its best quality (11) with a 4 MB window.
+fn brotli(bytes: &[u8]) -> std::io::Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let params = brotli::enc::BrotliEncoderParams {
+        quality: 11,
+        lgwin: 22,
+        ..Default::default()
+    };
+    brotli::BrotliCompress(&mut &bytes[..], &mut out, &params)?;
+    Ok(out)
 }
 
 /// Finds a working wasm-opt (binaryen >= 110; Debian's 108 breaks the module).
@@ -320,9 +332,10 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
         }
     }
     eprintln!("xtask: {fetched} propeller tables in dist/assets/propellers (fetched when chosen)");
-    // What the page downloads.
-    let mut total = 0;
-    let mut total_gz = 0;
+    // Every file also precompressed, gzip and Brotli, beside it (for
+    // `cargo xtask serve` and any static host that serves such files); what
+    // the page downloads is the top-level files.
+    let mut total = [0usize; 3];
     let mut report = Vec::new();
     let mut files: Vec<_> = std::fs::read_dir(&dist)
         .map_err(|e| e.to_string())?
@@ -331,31 +344,54 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
         .filter(|p| p.is_file())
         .collect();
     files.sort();
-    for p in files {
-        let bytes = std::fs::read(&p).map_err(|e| e.to_string())?;
-        let gz = gzip_len(&bytes).map_err(|e| format!("gzip {}: {e}", p.display()))?;
-        total += bytes.len();
-        total_gz += gz;
-        report.push(format!(
-            "  {:<24} {:>10} B raw {:>10} B gzip",
-            p.file_name().unwrap_or_default().to_string_lossy(),
-            bytes.len(),
-            gz
-        ));
+    let tables: Vec<_> = std::fs::read_dir(&props)
+        .map_err(|e| e.to_string())?
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    let t0 = Instant::now();
+    for p in files.iter().chain(&tables) {
+        let bytes = std::fs::read(p).map_err(|e| e.to_string())?;
+        let gz = gzip(&bytes).map_err(|e| format!("gzip {}: {e}", p.display()))?;
+        let br = brotli(&bytes).map_err(|e| format!("brotli {}: {e}", p.display()))?;
+        for (ext, data) in [("gz", &gz), ("br", &br)] {
+            let mut name = p.clone().into_os_string();
+            name.push(format!(".{ext}"));
+            std::fs::write(&name, data).map_err(|e| format!("{}: {e}", p.display()))?;
+        }
+        if files.contains(p) {
+            total[0] += bytes.len();
+            total[1] += gz.len();
+            total[2] += br.len();
+            report.push(format!(
+                "  {:<24} {:>10} B raw {:>10} B gzip {:>10} B brotli",
+                p.file_name().unwrap_or_default().to_string_lossy(),
+                bytes.len(),
+                gz.len(),
+                br.len()
+            ));
+        }
     }
     for l in &report {
         eprintln!("{l}");
     }
     eprintln!(
-        "  {:<24} {:>10} B raw {:>10} B gzip ({:.2} MB gzip; budget 2.00 MB)",
+        "  {:<24} {:>10} B raw {:>10} B gzip {:>10} B brotli ({:.2} MB as served to a browser \
+         that takes Brotli, {:.2} MB gzip; budget 2.00 MB; compressed in {:.0} s)",
         "total",
-        total,
-        total_gz,
-        total_gz as f64 / 1e6
+        total[0],
+        total[1],
+        total[2],
+        total[2] as f64 / 1e6,
+        total[1] as f64 / 1e6,
+        t0.elapsed().as_secs_f64()
     );
     std::fs::write(
         dist.join("size.json"),
-        format!("{{\"raw_bytes\": {total}, \"gzip_bytes\": {total_gz}}}\n"),
+        format!(
+            "{{\"raw_bytes\": {}, \"gzip_bytes\": {}, \"brotli_bytes\": {}}}\n",
+            total[0], total[1], total[2]
+        ),
     )
     .map_err(|e| e.to_string())?;
     eprintln!("xtask: site built in {}", dist.display());
@@ -429,12 +465,23 @@ fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
     let mut reader = BufReader::new(stream.try_clone()?);
     let mut request = String::new();
     reader.read_line(&mut request)?;
+    let mut accept = String::new();
     loop {
         let mut line = String::new();
         if reader.read_line(&mut line)? == 0 || line == "\r\n" || line == "\n" {
             break;
         }
+        if let Some((k, v)) = line.split_once(':') {
+            if k.trim().eq_ignore_ascii_case("accept-encoding") {
+                accept = v.trim().to_ascii_lowercase();
+            }
+        }
     }
+    let takes = |enc: &str| {
+        accept
+            .split(',')
+            .any(|e| e.split(';').next().map(str::trim) == Some(enc) && !e.contains("q=0"))
+    };
     let mut parts = request.split_whitespace();
     let method = parts.next().unwrap_or("");
     let target = parts.next().unwrap_or("/");
@@ -443,7 +490,21 @@ fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
     let rel = if rel.is_empty() { "index.html" } else { rel };
     let safe = !rel.split('/').any(|c| c == ".." || c.is_empty());
     let file = dist.join(rel);
-    let (status, body, ctype) = match (method, safe, std::fs::read(&file)) {
+    // The precompressed file where the browser takes its encoding (Brotli first).
+    let mut encoding = None;
+    for enc in ["br", "gzip"] {
+        let ext = if enc == "br" { "br" } else { "gz" };
+        let mut name = file.clone().into_os_string();
+        name.push(format!(".{ext}"));
+        if encoding.is_none() && takes(enc) && safe && Path::new(&name).is_file() {
+            encoding = Some((enc, PathBuf::from(name)));
+        }
+    }
+    let read = match &encoding {
+        Some((_, f)) => std::fs::read(f),
+        None => std::fs::read(&file),
+    };
+    let (status, body, ctype) = match (method, safe, read) {
         ("GET" | "HEAD", true, Ok(b)) => ("200 OK", b, content_type(&file)),
         ("GET" | "HEAD", _, _) => ("404 Not Found", b"not found\n".to_vec(), "text/plain"),
         _ => (
@@ -452,7 +513,11 @@ fn handle(mut stream: TcpStream, dist: &Path) -> std::io::Result<()> {
             "text/plain",
         ),
     };
-    write!(stream, "HTTP/1.1 {status}\r\nContent-Type: {ctype}\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n", body.len())?;
+    let content_encoding = match (&encoding, status) {
+        (Some((enc, _)), "200 OK") => format!("Content-Encoding: {enc}\r\n"),
+        _ => String::new(),
+    };
+    write!(stream, "HTTP/1.1 {status}\r\nContent-Type: {ctype}\r\n{content_encoding}Vary: Accept-Encoding\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n", body.len())?;
     if method != "HEAD" {
         stream.write_all(&body)?;
     }

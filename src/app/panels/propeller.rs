@@ -31,7 +31,9 @@ pub fn propeller_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
     let current = live.config.motors[shown].propeller.clone();
     let mut picked = None;
     ui.horizontal_wrapped(|ui| {
+        // Tall enough for every entry without a scroll bar (16 motors and "all").
         egui::ComboBox::new("propeller-motors", "motors")
+            .height(400.0)
             .selected_text(match which {
                 0 => "all".to_owned(),
                 i => format!("M{i}"),
@@ -45,6 +47,7 @@ pub fn propeller_ui(ui: &mut egui::Ui, live: &mut LiveSim) {
             .response
             .on_hover_text("which motors the propeller below is for");
         egui::ComboBox::new("propeller-table", "propeller")
+            .height(400.0)
             .selected_text(label(&current))
             .show_ui(ui, |ui| {
                 for e in ENTRIES {

@@ -236,7 +236,9 @@ fn row_ui(
                     }
                 }
             });
+        // Tall enough for every motor and axis without a scroll bar.
         egui::ComboBox::new(("sequence-channel", i), "on")
+            .height(400.0)
             .selected_text(s.channel.label())
             .show_ui(ui, |ui| {
                 let channels = (0..motors)
