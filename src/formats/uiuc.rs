@@ -73,16 +73,27 @@ const FILES: &[(&str, &[(&str, &str)])] = &[
     ),
 ];
 
+// `measured` keeps one reading per entry of FILES.
+const _: () = assert!(FILES.len() == 2);
+
 /// The library ids with measurements.
 pub fn measured_ids() -> impl Iterator<Item = &'static str> {
     FILES.iter().map(|(id, _)| *id)
 }
 
 /// The measurements of library propeller `id`, if UIUC has any (read from
-/// the shipped files; an error names the file and line).
-pub fn measured(id: &str) -> Option<Result<Measured, FormatError>> {
-    let (id, files) = FILES.iter().find(|(i, _)| *i == id)?;
-    Some(read_all(id, files))
+/// the shipped files once, then kept; an error names the file and line).
+pub fn measured(id: &str) -> Option<Result<&'static Measured, FormatError>> {
+    static READ: [std::sync::OnceLock<Result<Measured, FormatError>>; 2] =
+        [const { std::sync::OnceLock::new() }; 2];
+    let k = FILES.iter().position(|(i, _)| *i == id)?;
+    let (id, files) = FILES[k];
+    Some(
+        READ[k]
+            .get_or_init(|| read_all(id, files))
+            .as_ref()
+            .map_err(Clone::clone),
+    )
 }
 
 fn read_all(id: &'static str, files: &[(&'static str, &str)]) -> Result<Measured, FormatError> {
