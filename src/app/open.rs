@@ -185,13 +185,13 @@ impl TiltlabApp {
     }
 
     pub(super) fn restore(&mut self, s: Session) {
-        if let Ok(json) = serde_json::to_string(&s) {
-            if self
-                .live
-                .tables
-                .defer(&missing_for(&s.config), Waiting::Session(json))
-            {
-                return;
+        // Kept as JSON only where it must wait for a table (not at every start).
+        let missing = missing_for(&s.config);
+        if !missing.is_empty() {
+            if let Ok(json) = serde_json::to_string(&s) {
+                if self.live.tables.defer(&missing, Waiting::Session(json)) {
+                    return;
+                }
             }
         }
         self.welcome_seen = s.welcome_seen;

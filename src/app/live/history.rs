@@ -109,6 +109,8 @@ impl LiveSim {
                 true
             }
             Err(e) => {
+                // Refused: it stays to undo (nothing of the history is lost).
+                self.history.undo.push(before);
                 self.notice = Some(format!("undo: {e}"));
                 false
             }
@@ -121,12 +123,13 @@ impl LiveSim {
             return false;
         };
         let now = self.config.clone();
-        match self.set_config(after) {
+        match self.set_config(after.clone()) {
             Ok(()) => {
                 self.history.undo.push(now);
                 true
             }
             Err(e) => {
+                self.history.redo.push(after);
                 self.notice = Some(format!("redo: {e}"));
                 false
             }
