@@ -28,15 +28,17 @@ pub fn apply(ctx: &egui::Context) {
     ctx.set_global_style(style);
 }
 
-/// One text font (Ubuntu Light, as egui ships it) plus egui's small icon font.
-/// egui's full default set adds emoji and monospace fonts worth about 1 MB to
-/// the web download; the app needs neither.
+/// One text font (egui's Ubuntu Light with its TrueType hinting programs
+/// dropped, `scripts/fonts.sh`: every glyph, metric and kerning pair kept,
+/// egui's autohinter hints it) plus egui's small icon font. egui's full
+/// default set adds emoji and monospace fonts worth about 1 MB to the web
+/// download; the app needs neither.
 pub fn fonts() -> egui::FontDefinitions {
     let mut fonts = egui::FontDefinitions::empty();
     fonts.font_data.insert(
         "ubuntu-light".into(),
         Arc::new(egui::FontData::from_static(include_bytes!(
-            "../../assets/fonts/Ubuntu-Light.ttf"
+            "../../assets/fonts/Ubuntu-Light-unhinted.ttf"
         ))),
     );
     fonts.font_data.insert(

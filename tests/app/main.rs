@@ -9,6 +9,7 @@ mod gpu;
 #[cfg(not(target_arch = "wasm32"))]
 mod app_ui;
 mod first_use;
+mod fonts;
 mod geometry;
 mod lessons;
 mod live_sim;

@@ -22,7 +22,7 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("web") => build_web(&args[1..]).map(|_| ()),
         Some("serve") => serve_cmd(&args[1..]),
-        _ => Err("usage: cargo xtask web [--wasm-opt] | cargo xtask serve [--port 8080] [--no-build] [--wasm-opt]".into()),
+        _ => Err("usage: cargo xtask web [--wasm-opt] [--keep-names] | cargo xtask serve [--port 8080] [--no-build] [--wasm-opt]".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -185,7 +185,16 @@ fn build_wasm(root: &Path) -> Result<PathBuf, String> {
                 .env_remove("RUSTC_WRAPPER");
         }
     }
-    cmd.current_dir(root).env_remove("CARGO_TARGET_DIR");
+    // WebAssembly SIMD (simd128): every browser with WebGPU or WebGL2 of the
+    // last years has it (Chrome 91, Firefox 89, Safari 16.4). With it
+    // fearless_simd (epaint's glyph rasteriser, vello_cpu) compiles its
+    // simd128 code instead of a scalar fallback that was a fifth of the module.
+    cmd.current_dir(root)
+        .env_remove("CARGO_TARGET_DIR")
+        .env(
+            "CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS",
+            "-Ctarget-feature=+simd128",
+        );
     eprintln!(
         "xtask: building the wasm library ({})",
         match tc {
@@ -268,7 +277,9 @@ fn build_web(args: &[String]) -> Result<PathBuf, String> {
     b.input_path(&wasm)
         .out_name("tiltlab")
         .typescript(false)
-        .remove_name_section(true)
+        // `--keep-names` keeps the function names (for twiggy and
+        // scripts/wasm_size.sh; about 1 MB more raw).
+        .remove_name_section(!args.iter().any(|a| a == "--keep-names"))
         .remove_producers_section(true);
     b.web(true).map_err(|e| e.to_string())?;
     b.omit_default_module_path(false);
