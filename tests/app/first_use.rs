@@ -135,10 +135,10 @@ fn falling_behind_is_a_passing_notice() {
     let dropped = live.recently_behind().unwrap();
     assert!((dropped - (2.0 - tiltlab::app::live::MAX_CATCH_UP_S)).abs() < 1e-9);
     // Frames that keep up: it goes once 3 s of flight have passed since.
-    for _ in 0..150 {
+    for _ in 0..100 {
         live.advance(0.016);
     }
-    assert!(live.t_s() > 2.0);
+    assert!(live.t_s() > 2.0 && live.t_s() < 3.0, "t = {}", live.t_s());
     assert!(live.recently_behind().is_some());
     for _ in 0..100 {
         live.advance(0.016);

@@ -25,8 +25,12 @@ pub use sequences::{
 };
 
 /// Most simulated time one frame may catch up on; beyond it the lag is
-/// dropped and counted in [`LiveSim::behind_s`] (shown in the app).
-pub const MAX_CATCH_UP_S: f64 = 0.25;
+/// dropped and counted in [`LiveSim::behind_s`] (shown in the app). One
+/// second: a browser rendering in software presents a frame every 100 to
+/// 300 ms when the machine is busy, and catching up a second of flight takes
+/// about a millisecond of physics, so only a stalled tab (hidden, or a frame
+/// longer than a second) drops time.
+pub const MAX_CATCH_UP_S: f64 = 1.0;
 
 /// How long (simulated) a "fell behind" notice stays, s.
 pub const BEHIND_NOTICE_S: f64 = 3.0;
