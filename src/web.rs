@@ -89,6 +89,13 @@ impl WebHandle {
         serde_json::to_string(&app.frame_stats()).map_err(|e| JsValue::from_str(&e.to_string()))
     }
 
+    /// `window.tiltlab.resetFrameStats()`: frameStats() then covers the frames from now.
+    #[wasm_bindgen(js_name = resetFrameStats)]
+    pub fn reset_frame_stats(&self) -> Result<(), JsValue> {
+        self.app()?.reset_frame_stats();
+        Ok(())
+    }
+
     /// Replays one of the paper's manoeuvres from trim: `yaw`, `pitch`, `roll` or `disturbance`.
     #[wasm_bindgen(js_name = startManoeuvre)]
     pub fn start_manoeuvre(&self, name: &str) -> Result<(), JsValue> {

@@ -22,6 +22,7 @@ async function main() {
     getState: () => call(() => JSON.parse(handle.getState())),
     setConfig: (config) => call(() => handle.setConfig(typeof config === 'string' ? config : JSON.stringify(config))),
     frameStats: () => call(() => JSON.parse(handle.frameStats())),
+    resetFrameStats: () => call(() => handle.resetFrameStats()),
     scenarioToml: () => call(() => handle.scenarioToml()),
     startManoeuvre: (name) => call(() => handle.startManoeuvre(name)),
     benchStepsPerSecond: (steps) => WebHandle.benchStepsPerSecond(steps || 2000000),

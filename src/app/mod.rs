@@ -253,6 +253,11 @@ impl TiltlabApp {
         self.frame_history.stats(self.frames)
     }
 
+    /// Starts the frame figures afresh (a measurement over the frames from now).
+    pub fn reset_frame_stats(&mut self) {
+        self.frame_history = FrameHistory::default();
+    }
+
     /// `window.tiltlab.getState()` as JSON.
     pub fn state_json(&self) -> String {
         self.live.state_json(&self.backend)
@@ -361,6 +366,7 @@ impl TiltlabApp {
 impl eframe::App for TiltlabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let now = ui.input(|i| i.time);
+        self.frame_history.push_start(now);
         let wall_dt = self.last_time_s.map_or(0.0, |t| (now - t).max(0.0));
         self.last_time_s = Some(now);
         self.flight.read_sticks(ui.ctx(), &mut self.live);

@@ -49,7 +49,10 @@ fn shipped_font_has_every_glyph_and_width_of_the_source_and_no_hinting_programs(
     let source = read(SOURCE);
     let tags = table_tags(&shipped);
     for kept in ["glyf", "cmap", "hmtx", "GPOS", "GSUB"] {
-        assert!(tags.contains(kept), "{SHIPPED} lost its {kept} table: {tags:?}");
+        assert!(
+            tags.contains(kept),
+            "{SHIPPED} lost its {kept} table: {tags:?}"
+        );
     }
     for dropped in ["fpgm", "prep", "cvt ", "hdmx", "VDMX"] {
         assert!(
@@ -61,18 +64,31 @@ fn shipped_font_has_every_glyph_and_width_of_the_source_and_no_hinting_programs(
             "{SOURCE} should be the hinted original (no {dropped:?})"
         );
     }
-    assert!(shipped.len() * 2 < source.len(), "{} vs {} bytes", shipped.len(), source.len());
+    assert!(
+        shipped.len() * 2 < source.len(),
+        "{} vs {} bytes",
+        shipped.len(),
+        source.len()
+    );
 
     let mut a = fonts_of(source);
     let mut b = fonts_of(shipped);
     let chars = characters(&mut a);
     assert!(chars.len() > 1000, "{} characters", chars.len());
-    assert_eq!(chars, characters(&mut b), "the two fonts cover different characters");
+    assert_eq!(
+        chars,
+        characters(&mut b),
+        "the two fonts cover different characters"
+    );
     let id = FontId::proportional(14.0);
     let (mut va, mut vb) = (a.with_pixels_per_point(1.0), b.with_pixels_per_point(1.0));
     for c in chars {
         let (wa, wb) = (va.glyph_width(&id, c), vb.glyph_width(&id, c));
-        assert_eq!(wa, wb, "{c:?} (U+{:04X}) is {wa} wide in the source, {wb} shipped", c as u32);
+        assert_eq!(
+            wa, wb,
+            "{c:?} (U+{:04X}) is {wa} wide in the source, {wb} shipped",
+            c as u32
+        );
     }
 }
 
@@ -89,18 +105,29 @@ fn the_apps_fonts_cover_every_character_its_texts_use() {
             let p = e.path();
             if p.is_dir() {
                 dirs.push(p);
-            } else if p.extension().is_some_and(|x| x == "rs" || x == "toml" || x == "md") {
+            } else if p
+                .extension()
+                .is_some_and(|x| x == "rs" || x == "toml" || x == "md")
+            {
                 files.push(p);
             }
         }
     }
     for f in &files {
-        used.extend(std::fs::read_to_string(f).unwrap().chars().filter(|c| !c.is_ascii()));
+        used.extend(
+            std::fs::read_to_string(f)
+                .unwrap()
+                .chars()
+                .filter(|c| !c.is_ascii()),
+        );
     }
     assert!(used.contains(&'°') && used.contains(&'β'), "{used:?}");
     let mut fonts = Fonts::new(TextOptions::default(), tiltlab::app::style::fonts());
     let mut view = fonts.with_pixels_per_point(1.0);
     let id = FontId::proportional(14.0);
     let missing: String = used.iter().filter(|&&c| !view.has_glyph(&id, c)).collect();
-    assert!(missing.is_empty(), "no glyph for {missing:?} in the app's fonts");
+    assert!(
+        missing.is_empty(),
+        "no glyph for {missing:?} in the app's fonts"
+    );
 }

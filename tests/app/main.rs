@@ -10,6 +10,7 @@ mod gpu;
 mod app_ui;
 mod first_use;
 mod fonts;
+mod frame_stats;
 mod geometry;
 mod lessons;
 mod live_sim;

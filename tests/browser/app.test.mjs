@@ -149,17 +149,39 @@ test('the browser computes the native numbers (reference V-tail yaw manoeuvre)',
   assert.ok(Math.abs(browserPeak - nativePeak) <= 1e-9 * nativePeak, `browser ${browserPeak} vs native ${nativePeak}`);
 });
 
+// Issue 13's figures: presented frames per second (requestAnimationFrame
+// callbacks and the app's own count), update + paint median and p95, over at
+// least 300 frames with the physics running. Printed and written, not
+// asserted against the targets (timings depend on the machine).
 test('frame budget figures are recorded', async () => {
-  await page.evaluate(() => window.tiltlab.setConfig({ time_scale: 1 }));
-  await page.waitForTimeout(3000);
+  // The default vehicle hovering under the controller: the physics runs
+  // the whole time (the manoeuvre before left it paused).
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'normal', trim: true, stabilised: true, sticks: [0, 0, 0, 0], paused: false, time_scale: 1 }));
+  await page.waitForTimeout(1000);
+  const measured = await page.evaluate(async () => {
+    window.tiltlab.resetFrameStats();
+    const t0 = performance.now();
+    let raf = 0;
+    await new Promise((done) => {
+      const tick = () => {
+        raf++;
+        const s = window.tiltlab.frameStats();
+        if ((s.frames >= 300 && raf >= 300) || performance.now() - t0 > 240000) done();
+        else requestAnimationFrame(tick);
+      };
+      requestAnimationFrame(tick);
+    });
+    return { raf_fps: raf / ((performance.now() - t0) / 1000), seconds: (performance.now() - t0) / 1000 };
+  });
   const stats = await page.evaluate(() => window.tiltlab.frameStats());
   const first = await page.evaluate(() => window.tiltlab.firstFrameMs);
   const wasmSteps = await page.evaluate(() => window.tiltlab.benchStepsPerSecond(1000000));
   const size = JSON.parse(fs.readFileSync(path.join(dist, 'size.json')));
-  const figures = { backend: BACKEND, frame_median_ms: stats.median_ms, frame_p95_ms: stats.p95_ms, frames: stats.frames, first_frame_ms: first, wasm_steps_per_s: wasmSteps, download_raw_bytes: size.raw_bytes, download_gzip_bytes: size.gzip_bytes };
+  const figures = { backend: BACKEND, presented_fps: measured.raf_fps, app_fps: stats.fps, measured_s: measured.seconds, frame_median_ms: stats.median_ms, frame_p95_ms: stats.p95_ms, frames: stats.frames, first_frame_ms: first, wasm_steps_per_s: wasmSteps, download_raw_bytes: size.raw_bytes, download_gzip_bytes: size.gzip_bytes };
   console.log('figures', JSON.stringify(figures));
   fs.writeFileSync(path.join(out, `browser-figures${suffix}.json`), JSON.stringify(figures, null, 2));
-  assert.ok(stats.frames > 30, `only ${stats.frames} frames`);
+  assert.ok(stats.frames >= 300, `only ${stats.frames} frames in ${measured.seconds} s`);
+  assert.ok(stats.fps > 0 && measured.raf_fps > 0, JSON.stringify(figures));
   assert.ok(Number.isFinite(stats.median_ms) && Number.isFinite(stats.p95_ms));
   assert.ok(wasmSteps > 1e5, `wasm steps/s ${wasmSteps}`);
 });

@@ -189,12 +189,10 @@ fn build_wasm(root: &Path) -> Result<PathBuf, String> {
     // last years has it (Chrome 91, Firefox 89, Safari 16.4). With it
     // fearless_simd (epaint's glyph rasteriser, vello_cpu) compiles its
     // simd128 code instead of a scalar fallback that was a fifth of the module.
-    cmd.current_dir(root)
-        .env_remove("CARGO_TARGET_DIR")
-        .env(
-            "CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS",
-            "-Ctarget-feature=+simd128",
-        );
+    cmd.current_dir(root).env_remove("CARGO_TARGET_DIR").env(
+        "CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS",
+        "-Ctarget-feature=+simd128",
+    );
     eprintln!(
         "xtask: building the wasm library ({})",
         match tc {
