@@ -121,9 +121,31 @@ pub fn analyse(args: &Args) -> Result<Analysis, String> {
             "--motor-out: motor {bad} does not exist (motors are numbered 1 to {n})"
         ));
     }
+    analyse_vehicle(
+        &args.scenario.display().to_string(),
+        vehicle,
+        env,
+        args.max_rpm,
+        &motors_out,
+        true,
+    )
+}
+
+/// The analysis of `vehicle` in `env` with `motors_out` (1-based, sorted,
+/// existing) failed; `slice`: whether to compute the roll-pitch slice (empty
+/// otherwise). `tiltlab sweep` calls this for every point of its grid.
+pub fn analyse_vehicle(
+    scenario: &str,
+    vehicle: &Vehicle,
+    env: &Environment,
+    max_rpm: f64,
+    motors_out: &[usize],
+    slice: bool,
+) -> Result<Analysis, String> {
+    let n = vehicle.motors.len();
     // A motor out is failed on a copy of the vehicle (besides any the file fails or sticks).
     let mut flying = vehicle.clone();
-    for k in &motors_out {
+    for k in motors_out {
         flying.motors[k - 1].state = MotorState::Failed;
     }
     let trimmed = trim(&flying, env).map_err(|e| e.to_string());
@@ -133,7 +155,7 @@ pub fn analyse(args: &Args) -> Result<Analysis, String> {
     }
     let working = vec![true; n];
     let set =
-        acai::attainable_set_of(&flying, env, args.max_rpm, &working).map_err(|e| e.to_string())?;
+        acai::attainable_set_of(&flying, env, max_rpm, &working).map_err(|e| e.to_string())?;
     let index = set.acai(acai::hover_point(&flying, env));
     let weight_n = vehicle.mass_kg * env.gravity_m_s2;
     let lift_n: f64 = set.segments.iter().map(|g| g[0].max(0.0)).sum();
@@ -143,7 +165,7 @@ pub fn analyse(args: &Args) -> Result<Analysis, String> {
     let (mut solved_tilt_deg, mut solved_attitude_deg) = (None, None);
     let (res_f, res_m) = match &trimmed {
         Ok(t) => {
-            let a = effectiveness::authority(&flying, env.air_density_kg_m3, &t.rpm, args.max_rpm);
+            let a = effectiveness::authority(&flying, env.air_density_kg_m3, &t.rpm, max_rpm);
             authority_n_m = Some(a.moment_n_m);
             uncontrollable = a.uncontrollable;
             hover_power_w = Some(effectiveness::static_power_w(
@@ -185,10 +207,10 @@ pub fn analyse(args: &Args) -> Result<Analysis, String> {
         verdict
     };
     Ok(Analysis {
-        scenario: args.scenario.display().to_string(),
+        scenario: scenario.to_owned(),
         motors: n,
-        motors_out,
-        max_rpm: args.max_rpm,
+        motors_out: motors_out.to_vec(),
+        max_rpm,
         trim_rpm,
         trim_thrust_n,
         trim_error,
@@ -205,7 +227,11 @@ pub fn analyse(args: &Args) -> Result<Analysis, String> {
         weakest_direction: index.weakest_direction,
         hover_power_w,
         thrust_to_weight: lift_n / weight_n,
-        roll_pitch_slice_n_m: set.roll_pitch_slice(weight_n, 0.0),
+        roll_pitch_slice_n_m: if slice {
+            set.roll_pitch_slice(weight_n, 0.0)
+        } else {
+            Vec::new()
+        },
     })
 }
 

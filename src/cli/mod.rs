@@ -22,6 +22,9 @@ mod lesson;
 mod mix;
 mod paper;
 mod replay;
+mod sweep;
+mod sweep_out;
+mod sweep_preset;
 
 use std::path::{Path, PathBuf};
 
@@ -90,20 +93,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Control authority and hover power against tilt angle (one trim per angle).
-    Sweep {
-        /// vtail (rear axes toward each other) or dihedral (every axis toward the centre).
-        #[arg(long)]
-        preset: Preset,
-        /// START:STOP:STEP in degrees, inclusive (e.g. 0:45:1).
-        #[arg(long = "tilt-deg", default_value = "0:45:1")]
-        tilt_deg: String,
-        /// Highest motor speed the authority may use, rpm.
-        #[arg(long, default_value_t = tiltlab::physics::control::DEFAULT_MAX_RPM)]
-        max_rpm: f64,
-        #[arg(long)]
-        json: bool,
-    },
+    /// A grid of 1 to 3 parameters of a scenario's vehicle, each point trimmed and analysed, as CSV or Parquet (or --preset's tilt sweep).
+    Sweep(sweep::Args),
     /// Replay a flight log through a scenario's vehicle and compare the attitude (paper Section III).
     Replay(replay::Args),
     /// Motor speeds that make a wanted body moment and thrust about trim (pseudo-inverse, as the controller).
@@ -300,12 +291,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Bench { json, threads } => bench::run(json, threads),
-        Command::Sweep {
-            preset,
-            tilt_deg,
-            max_rpm,
-            json,
-        } => sweep(preset, &tilt_deg, max_rpm, json),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Px4 {
             command: Px4Command::Export { scenario },
         } => {
@@ -379,93 +365,6 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
     }
-}
-
-/// Parses `START:STOP:STEP` (degrees, inclusive).
-fn parse_range(text: &str) -> Result<Vec<f64>, String> {
-    let parts: Vec<&str> = text.split(':').collect();
-    let bad = || format!("--tilt-deg: expected START:STOP:STEP in degrees, got `{text}`");
-    if parts.len() != 3 {
-        return Err(bad());
-    }
-    let v: Vec<f64> = parts
-        .iter()
-        .map(|p| p.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| bad())?;
-    let (a, b, step) = (v[0], v[1], v[2]);
-    if !(a.is_finite() && b.is_finite() && step.is_finite() && step > 0.0 && b >= a) {
-        return Err(format!(
-            "--tilt-deg: need START <= STOP and STEP > 0, got `{text}`"
-        ));
-    }
-    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
-    if n > 100_000 {
-        return Err(format!("--tilt-deg: {n} angles; at most 100000"));
-    }
-    Ok((0..n).map(|k| a + k as f64 * step).collect())
-}
-
-fn sweep(preset: Preset, tilt: &str, max_rpm: f64, json: bool) -> Result<(), String> {
-    let p = match preset {
-        Preset::VTail | Preset::Dihedral => preset,
-        Preset::Normal => {
-            return Err(format!(
-                "--preset: the sweep tilts the V-tail's or the dihedral's motors: vtail or dihedral, got `{preset}`"
-            ))
-        }
-    };
-    if !(max_rpm.is_finite() && max_rpm > 0.0) {
-        return Err(format!(
-            "--max-rpm: must be a positive number, got {max_rpm}"
-        ));
-    }
-    let tilts = parse_range(tilt)?;
-    let points = tiltlab::studies::sweep::tilt_sweep(p, &tilts, max_rpm, 0);
-    let mut rows = Vec::new();
-    for (t, r) in tilts.iter().zip(points) {
-        match r {
-            Ok(pt) => rows.push(serde_json::to_value(&pt).map_err(|e| e.to_string())?),
-            Err(e) => rows.push(serde_json::json!({ "tilt_deg": t, "error": e.to_string() })),
-        }
-    }
-    if json {
-        outln!("{}", serde_json::Value::Array(rows));
-    } else {
-        outln!(
-            "{} tilt sweep (APC 9x4.5MR, motors 0..{max_rpm} rpm):",
-            p.label()
-        );
-        outln!(
-            "{:>9} {:>12} {:>12} {:>12} {:>10}  note",
-            "tilt deg",
-            "roll N m",
-            "pitch N m",
-            "yaw N m",
-            "hover W"
-        );
-        for r in &rows {
-            if let Some(e) = r.get("error") {
-                outln!("{:>9.3} {e}", r["tilt_deg"].as_f64().unwrap_or(f64::NAN));
-                continue;
-            }
-            let f = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
-            let note = r["uncontrollable"]
-                .as_array()
-                .filter(|a| !a.is_empty())
-                .map(|a| format!("uncontrollable: {a:?}"))
-                .unwrap_or_default();
-            outln!(
-                "{:>9.3} {:>12.5} {:>12.5} {:>12.5} {:>10.2}  {note}",
-                f("tilt_deg"),
-                f("roll_authority_n_m"),
-                f("pitch_authority_n_m"),
-                f("yaw_authority_n_m"),
-                f("hover_power_w")
-            );
-        }
-    }
-    Ok(())
 }
 
 /// A scenario file and its run's base speeds (the trim, or the speeds

@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod experiments;
+pub mod grid;
 pub mod lessons;
 pub mod quantities;
 pub mod replay;

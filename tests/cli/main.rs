@@ -10,6 +10,7 @@ use std::process::Command;
 
 mod lesson;
 mod mix;
+mod sweep;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_tiltlab"))
