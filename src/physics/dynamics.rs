@@ -2,9 +2,10 @@
 
 use std::f64::consts::TAU;
 
-use glam::{DMat3, DQuat, DVec3};
+use glam::{DQuat, DVec3};
 
 use crate::physics::axes::PerAxis;
+use crate::physics::fused::FusedMotors;
 
 use crate::physics::propeller::{
     Coefficients, LinearSegment, PropellerKind, PropellerTable, RpmBracket,
@@ -141,7 +142,8 @@ pub(crate) struct MotorHeld {
 #[derive(Clone, Debug)]
 pub(crate) struct Model {
     pub motors: Vec<MotorModel>,
-    pub mass_kg: f64,
+    /// 1 / mass, 1/kg (a multiply per stage instead of three divisions).
+    pub inv_mass_per_kg: f64,
     pub inertia_kg_m2: DVec3,
     pub inv_inertia: DVec3,
     pub gravity_m_s2: f64,
@@ -157,6 +159,10 @@ pub(crate) struct Held {
     pub motors: Vec<MotorHeld>,
     pub force_dist_body_n: DVec3,
     pub torque_dist_body_n_m: DVec3,
+    /// The motors' wrench as a map of their J, for these speeds and pieces.
+    pub fused: FusedMotors,
+    /// Whether `fused` matches `motors` (false after a speed or a piece changed).
+    pub fused_current: bool,
 }
 
 /// Time derivative of [`State`].
@@ -198,7 +204,7 @@ impl Model {
             .collect();
         Self {
             motors,
-            mass_kg: vehicle.mass_kg,
+            inv_mass_per_kg: vehicle.mass_kg.recip(),
             inertia_kg_m2: vehicle.inertia_kg_m2,
             inv_inertia: vehicle.inertia_kg_m2.recip(),
             gravity_m_s2: env.gravity_m_s2,
@@ -224,6 +230,7 @@ impl Model {
             return;
         }
         held.motors.clear();
+        held.fused_current = false;
         for (m, &r) in self.motors.iter().zip(rpm) {
             let rpm = if r > 0.0 { r } else { 0.0 };
             let n = rpm / 60.0;
@@ -250,8 +257,13 @@ impl Model {
     /// after [`Self::hold`], once per step).
     pub fn update_segments(&self, s: &State, held: &mut Held) {
         let air_body = s.nav_from_body.inverse() * (s.velocity_nav_m_s - self.wind_nav_m_s);
+        self.update_segments_at(air_body, s.rate_body_rad_s, held);
+    }
+
+    /// [`Self::update_segments`] at a body airspeed and rates.
+    pub(crate) fn update_segments_at(&self, air_body: DVec3, rate_body: DVec3, held: &mut Held) {
         for (m, h) in self.motors.iter().zip(held.motors.iter_mut()) {
-            let j = (air_body.dot(m.dir_body) + s.rate_body_rad_s.dot(m.r_cross_d)) * h.inv_n_d;
+            let j = (air_body.dot(m.dir_body) + rate_body.dot(m.r_cross_d)) * h.inv_n_d;
             let seg = &h.segment;
             if j >= seg.j_lo && j <= seg.j_hi {
                 continue;
@@ -260,6 +272,7 @@ impl Model {
                 PropModel::Table(t) => t.segment(h.bracket, j),
                 PropModel::Constant { .. } => LinearSegment::EMPTY,
             };
+            held.fused_current = false;
         }
     }
 
@@ -280,11 +293,7 @@ impl Model {
         let j = v_axial * h.inv_n_d; // eq. 7
         let seg = &h.segment;
         let c = match &m.prop {
-            PropModel::Table(_) if j >= seg.j_lo && j <= seg.j_hi => Coefficients {
-                ct: seg.ct0 + seg.ct1 * j,
-                cp: seg.cp0 + seg.cp1 * j,
-                below_data: false,
-            },
+            PropModel::Table(_) if j >= seg.j_lo && j <= seg.j_hi => seg.at(j),
             PropModel::Table(t) => t.at_bracket(h.bracket, j),
             PropModel::Constant { ct, cp } => Coefficients {
                 ct: *ct,
@@ -292,8 +301,9 @@ impl Model {
                 below_data: false,
             },
         };
-        let thrust = c.ct * h.n_sq * m.thrust_factor; // eq. 8
-        let torque = c.cp * h.n_sq * m.torque_factor; // eqs. 9, 10, 15
+        let output = Self::motor_output(m, h, v_axial, j, c);
+        let thrust = output.thrust_n;
+        let torque = output.torque_n_m;
         let (rotor_drag_body_n, rotor_drag_n_m) = if ROTOR_DRAG {
             // Rotor drag: -c n v_perp at the hub, v the hub's airspeed (option, off in the paper).
             let v_hub = air_body_m_s + rate_body_rad_s.cross(m.position_body_m);
@@ -304,16 +314,7 @@ impl Model {
             (DVec3::ZERO, DVec3::ZERO)
         };
         MotorTerms {
-            output: MotorOutput {
-                rpm: h.rpm,
-                j,
-                ct: c.ct,
-                cp: c.cp,
-                thrust_n: thrust,
-                torque_n_m: torque,
-                v_axial_m_s: v_axial,
-                below_data: c.below_data && h.rpm > 0.0,
-            },
+            output,
             thrust_body_n: thrust * m.dir_body,
             // r x (F d) = F (r x d); the paper's eq. 23 prints it with wrong signs.
             thrust_lever_n_m: thrust * m.r_cross_d,
@@ -323,6 +324,28 @@ impl Model {
             gyroscopic_n_m: -rate_body_rad_s.cross(h.momentum_body),
             rotor_drag_body_n,
             rotor_drag_n_m,
+        }
+    }
+
+    /// One motor's output at axial airspeed `v_axial`, advance ratio `j` and
+    /// coefficients `c` there: thrust (eq. 8) and shaft torque (eqs. 9, 10, 15).
+    #[inline(always)]
+    pub(crate) fn motor_output(
+        m: &MotorModel,
+        h: &MotorHeld,
+        v_axial: f64,
+        j: f64,
+        c: Coefficients,
+    ) -> MotorOutput {
+        MotorOutput {
+            rpm: h.rpm,
+            j,
+            ct: c.ct,
+            cp: c.cp,
+            thrust_n: c.ct * h.n_sq * m.thrust_factor,
+            torque_n_m: c.cp * h.n_sq * m.torque_factor,
+            v_axial_m_s: v_axial,
+            below_data: c.below_data && h.rpm > 0.0,
         }
     }
 
@@ -342,7 +365,7 @@ impl Model {
 
     /// The sum of [`Self::motor_terms`] over the motors, each motor's terms shown to `sink`.
     #[inline(always)]
-    fn motor_wrench_impl<S: Sink>(
+    pub(crate) fn motor_wrench_impl<S: Sink>(
         &self,
         held: &Held,
         air_body_m_s: DVec3,
@@ -381,49 +404,6 @@ impl Model {
             moment_body_n_m: moment,
         }
     }
-
-    /// The state derivative (eqs. 5, 6, 20-22, 27), writing each motor's output.
-    #[inline]
-    pub fn derivative(&self, s: &State, held: &Held, outputs: &mut [MotorOutput]) -> Deriv {
-        self.derivative_impl(s, held, &mut Outputs(outputs))
-    }
-
-    /// The state derivative without the per-motor outputs (inner RK4 stages).
-    #[inline]
-    pub fn derivative_quiet(&self, s: &State, held: &Held) -> Deriv {
-        self.derivative_impl(s, held, &mut Quiet)
-    }
-
-    /// The state derivative, showing `sink` every motor's terms and the body's wrench.
-    #[inline(always)]
-    pub(crate) fn derivative_impl<S: Sink>(&self, s: &State, held: &Held, sink: &mut S) -> Deriv {
-        let q = s.nav_from_body;
-        let body_from_nav = DMat3::from_quat(q).transpose();
-        let air_body = body_from_nav * (s.velocity_nav_m_s - self.wind_nav_m_s);
-        let w = s.rate_body_rad_s;
-        let motors = self.motor_wrench_impl(held, air_body, w, sink);
-        let mut force_body = motors.force_body_n + held.force_dist_body_n;
-        if self.drag_linear != 0.0 || self.drag_quadratic != 0.0 {
-            // Body drag acts at the centre of gravity: a force, no moment.
-            force_body -= (self.drag_linear + self.drag_quadratic * air_body.length()) * air_body;
-        }
-        let moment_body = motors.moment_body_n_m + held.torque_dist_body_n_m;
-        sink.body(Wrench {
-            force_body_n: force_body,
-            moment_body_n_m: moment_body,
-        });
-        let accel_nav = body_from_nav.transpose() * (force_body / self.mass_kg)
-            + DVec3::new(0.0, 0.0, self.gravity_m_s2);
-        let iw = self.inertia_kg_m2 * w;
-        let d_rate = (moment_body - w.cross(iw)) * self.inv_inertia;
-        let d_attitude = q * DQuat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;
-        Deriv {
-            d_position: s.velocity_nav_m_s,
-            d_velocity: accel_nav,
-            d_attitude,
-            d_rate,
-        }
-    }
 }
 
 /// One motor's force and moment at one instant, by mechanism, body axes
@@ -453,7 +433,7 @@ pub(crate) trait Sink {
 }
 
 /// Sees nothing (the inner RK4 stages).
-struct Quiet;
+pub(crate) struct Quiet;
 
 impl Sink for Quiet {
     #[inline(always)]
@@ -461,7 +441,7 @@ impl Sink for Quiet {
 }
 
 /// Writes each motor's output.
-struct Outputs<'a>(&'a mut [MotorOutput]);
+pub(crate) struct Outputs<'a>(pub &'a mut [MotorOutput]);
 
 impl Sink for Outputs<'_> {
     #[inline(always)]

@@ -12,10 +12,12 @@
 pub mod acai;
 pub mod axes;
 pub mod control;
+mod derivative;
 pub mod dynamics;
 pub mod effectiveness;
 pub mod error;
 pub mod frames;
+pub(crate) mod fused;
 pub mod mixer;
 pub mod moments;
 pub mod names;

@@ -114,14 +114,24 @@ impl RpmBlock {
 
 /// The table around one operating point, linear in J: within
 /// `j_lo <= J <= j_hi` the bilinear interpolation at the held rpm equals
-/// `ct0 + ct1 J` and `cp0 + cp1 J` exactly (up to rounding), because both
-/// tabulated rpms are linear in J between the same pair of their rows. A
-/// step's RK4 stages move J very little, so they mostly stay inside; outside,
-/// the full lookup runs.
+/// `ct0 + ct1 x` and `cp0 + cp1 x` exactly (up to rounding), with
+/// `x = clamp(J, j_floor, j_ceil)`, because both tabulated rpms are linear in
+/// J between the same pair of their rows. The clamp is the held edge: the
+/// piece of a block's first row reaches down to J = -infinity with
+/// `j_floor` its first J (below it the first row's values hold), the last
+/// row's piece up to +infinity with `j_ceil` its last J. So a hover, where J
+/// crosses 0 (the first tabulated J) from one RK4 stage to the next, stays
+/// on one piece. A step's RK4 stages move J very little, so they mostly stay
+/// inside; outside, the full lookup runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinearSegment {
     pub j_lo: f64,
     pub j_hi: f64,
+    /// J is clamped to `j_floor..=j_ceil` (infinite where no edge is held).
+    pub j_floor: f64,
+    pub j_ceil: f64,
+    /// J below this is below the tabulated data (flagged; the first tabulated J).
+    pub j_below: f64,
     pub ct0: f64,
     pub ct1: f64,
     pub cp0: f64,
@@ -133,11 +143,82 @@ impl LinearSegment {
     pub const EMPTY: Self = Self {
         j_lo: f64::INFINITY,
         j_hi: f64::NEG_INFINITY,
+        j_floor: f64::NEG_INFINITY,
+        j_ceil: f64::INFINITY,
+        j_below: f64::NEG_INFINITY,
         ct0: 0.0,
         ct1: 0.0,
         cp0: 0.0,
         cp1: 0.0,
     };
+
+    /// `clamp(j, j_floor, j_ceil)`, the J the coefficients are linear in.
+    /// Written with comparisons, not `f64::max`/`min`, whose sign of a zero
+    /// result is unspecified (it differs between debug and release builds,
+    /// and a -0 against a +0 can change later results through `atan2`).
+    #[inline(always)]
+    pub fn clamped(&self, j: f64) -> f64 {
+        clamp_j(j, self.j_floor, self.j_ceil)
+    }
+
+    /// The coefficients at `j` on this piece (meaningful for `j_lo <= j <= j_hi`).
+    #[inline(always)]
+    pub fn at(&self, j: f64) -> Coefficients {
+        let x = self.clamped(j);
+        Coefficients {
+            ct: self.ct0 + self.ct1 * x,
+            cp: self.cp0 + self.cp1 * x,
+            below_data: j < self.j_below,
+        }
+    }
+
+    /// The same function of J on `j_lo..=j_hi` around `j` without a clamp
+    /// (the part of the piece on `j`'s side of each held edge).
+    fn unclamped(mut self, j: f64) -> Self {
+        if self.j_floor > f64::NEG_INFINITY {
+            if j < self.j_floor {
+                self = self.held_at(self.j_floor);
+                self.j_hi = self.j_floor;
+            } else {
+                self.j_lo = self.j_floor;
+            }
+            self.j_floor = f64::NEG_INFINITY;
+        }
+        if self.j_ceil < f64::INFINITY {
+            if j > self.j_ceil {
+                self = self.held_at(self.j_ceil);
+                self.j_lo = self.j_ceil;
+            } else {
+                self.j_hi = self.j_ceil;
+            }
+            self.j_ceil = f64::INFINITY;
+        }
+        self
+    }
+
+    /// This piece made constant at its value at `j`.
+    fn held_at(self, j: f64) -> Self {
+        Self {
+            ct0: self.ct0 + self.ct1 * j,
+            ct1: 0.0,
+            cp0: self.cp0 + self.cp1 * j,
+            cp1: 0.0,
+            ..self
+        }
+    }
+}
+
+/// `j` clamped to `floor..=ceil` by comparisons (`j` itself when inside, a
+/// -0 kept), the same in every build; see [`LinearSegment::clamped`].
+#[inline(always)]
+pub(crate) fn clamp_j(j: f64, floor: f64, ceil: f64) -> f64 {
+    if j < floor {
+        floor
+    } else if j > ceil {
+        ceil
+    } else {
+        j
+    }
 }
 
 impl RpmBlock {
@@ -157,19 +238,47 @@ impl RpmBlock {
         Some(i)
     }
 
-    /// (interval, intercept and slope of CT and CP) of row i's piece.
-    fn piece(&self, i: usize) -> (f64, f64, f64, f64, f64, f64) {
+    /// This block's piece around a finite `j`, the held edges included
+    /// (see [`LinearSegment`]); `None` for a non-finite `j`.
+    fn piece_around(&self, j: f64) -> Option<LinearSegment> {
+        let n = self.j.len();
+        if !j.is_finite() {
+            return None;
+        }
+        let inf = f64::INFINITY;
+        if n == 1 {
+            return Some(LinearSegment {
+                j_lo: -inf,
+                j_hi: inf,
+                j_floor: -inf,
+                j_ceil: inf,
+                j_below: self.j0,
+                ct0: self.ct[0],
+                ct1: 0.0,
+                cp0: self.cp[0],
+                cp1: 0.0,
+            });
+        }
+        let i = if j < self.j0 {
+            0
+        } else {
+            self.row(j).unwrap_or(n - 2)
+        };
         let dj = self.j[i + 1] - self.j[i];
         let ct1 = (self.ct[i + 1] - self.ct[i]) / dj;
         let cp1 = (self.cp[i + 1] - self.cp[i]) / dj;
-        (
-            self.j[i],
-            self.j[i + 1],
-            self.ct[i] - ct1 * self.j[i],
+        let (first, last) = (i == 0, i == n - 2);
+        Some(LinearSegment {
+            j_lo: if first { -inf } else { self.j[i] },
+            j_hi: if last { inf } else { self.j[i + 1] },
+            j_floor: if first { self.j[i] } else { -inf },
+            j_ceil: if last { self.j[i + 1] } else { inf },
+            j_below: self.j0,
+            ct0: self.ct[i] - ct1 * self.j[i],
             ct1,
-            self.cp[i] - cp1 * self.j[i],
+            cp0: self.cp[i] - cp1 * self.j[i],
             cp1,
-        )
+        })
     }
 }
 
@@ -267,37 +376,35 @@ impl PropellerTable {
         }
     }
 
-    /// The linear piece of the table around advance ratio `j` at a held rpm
-    /// ([`LinearSegment::EMPTY`] outside the rows, where edge holding applies).
+    /// The linear piece of the table around advance ratio `j` at a held rpm,
+    /// the held edges included ([`LinearSegment::EMPTY`] for a non-finite `j`).
     pub fn segment(&self, bracket: RpmBracket, j: f64) -> LinearSegment {
-        let lo = &self.blocks[bracket.lo];
-        let Some(i) = lo.row(j) else {
+        let Some(mut a) = self.blocks[bracket.lo].piece_around(j) else {
             return LinearSegment::EMPTY;
         };
-        let (a0, a1, c0, c1, p0, p1) = lo.piece(i);
         if bracket.w_hi == 0.0 {
-            return LinearSegment {
-                j_lo: a0,
-                j_hi: a1,
-                ct0: c0,
-                ct1: c1,
-                cp0: p0,
-                cp1: p1,
-            };
+            return a;
         }
-        let hi = &self.blocks[bracket.hi];
-        let Some(k) = hi.row(j) else {
+        let Some(mut b) = self.blocks[bracket.hi].piece_around(j) else {
             return LinearSegment::EMPTY;
         };
-        let (b0, b1, d0, d1, q0, q1) = hi.piece(k);
+        if a.j_floor != b.j_floor || a.j_ceil != b.j_ceil {
+            // The two blocks hold their edges at different J: one clamp cannot
+            // serve both, so take the plain linear part around j of each.
+            a = a.unclamped(j);
+            b = b.unclamped(j);
+        }
         let w = bracket.w_hi;
         LinearSegment {
-            j_lo: a0.max(b0),
-            j_hi: a1.min(b1),
-            ct0: c0 + w * (d0 - c0),
-            ct1: c1 + w * (d1 - c1),
-            cp0: p0 + w * (q0 - p0),
-            cp1: p1 + w * (q1 - p1),
+            j_lo: a.j_lo.max(b.j_lo),
+            j_hi: a.j_hi.min(b.j_hi),
+            j_floor: a.j_floor,
+            j_ceil: a.j_ceil,
+            j_below: a.j_below.max(b.j_below),
+            ct0: a.ct0 + w * (b.ct0 - a.ct0),
+            ct1: a.ct1 + w * (b.ct1 - a.ct1),
+            cp0: a.cp0 + w * (b.cp0 - a.cp0),
+            cp1: a.cp1 + w * (b.cp1 - a.cp1),
         }
     }
 

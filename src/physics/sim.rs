@@ -204,10 +204,11 @@ impl Simulator {
     /// then renormalises the attitude quaternion.
     pub fn step(&mut self, inputs: &Inputs) -> Result<(), ModelError> {
         self.hold(inputs);
-        self.model.update_segments(&self.state, &mut self.held);
         let dt = self.dt_s;
         let s0 = self.state;
-        let k1 = self.model.derivative(&s0, &self.held, &mut self.outputs);
+        let k1 = self
+            .model
+            .derivative_first(&s0, &mut self.held, &mut self.outputs);
         let k2 = self
             .model
             .derivative_quiet(&s0.advanced(&k1, 0.5 * dt), &self.held);

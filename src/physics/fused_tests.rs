@@ -1,0 +1,225 @@
+//! The fast paths agree with the reference: the fused map with the per-motor
+//! terms (1e-12 of the terms' size), the table's linear pieces (edges held)
+//! with the bilinear lookup, and the outputs the fused path writes with the
+//! per-motor ones (identical).
+
+use std::sync::Arc;
+
+use glam::{DQuat, DVec3};
+
+use crate::physics::dynamics::{Held, Model, MotorOutput, Quiet, State};
+use crate::physics::presets::Preset;
+use crate::physics::propeller::{Propeller, PropellerKind, PropellerTable, RpmBlock};
+use crate::physics::vehicle::{Environment, Vehicle};
+
+/// A small deterministic generator (xorshift64*), uniform in `lo..hi`.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let u = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+
+    fn vec(&mut self, r: f64) -> DVec3 {
+        DVec3::new(self.next(-r, r), self.next(-r, r), self.next(-r, r))
+    }
+}
+
+/// A made-up table: three rpm blocks, rows of different J grids (the middle
+/// one starts above J = 0, so its held edge differs from its neighbours').
+fn table() -> Propeller {
+    let block = |rpm: f64, j0: f64, dj: f64, n: usize| {
+        let rows = (0..n)
+            .map(|k| {
+                let j = j0 + dj * k as f64;
+                let ct = 0.12 - 0.05 * j - 0.08 * j * j + 1e-6 * rpm;
+                let cp = 0.05 + 0.01 * j - 0.06 * j * j + 2e-7 * rpm;
+                (j, ct, cp)
+            })
+            .collect();
+        RpmBlock::new(rpm, rows, "test").unwrap()
+    };
+    let blocks = vec![
+        block(3000.0, 0.0, 0.05, 14),
+        block(6000.0, 0.02, 0.07, 10),
+        block(9000.0, 0.0, 0.04, 18),
+    ];
+    Propeller {
+        name: "test".into(),
+        diameter_m: 0.2286,
+        kind: PropellerKind::Table(Arc::new(PropellerTable::new(blocks, "test").unwrap())),
+    }
+}
+
+#[test]
+fn table_pieces_equal_the_bilinear_lookup_with_edges_held() {
+    let Propeller {
+        kind: PropellerKind::Table(t),
+        ..
+    } = table()
+    else {
+        unreachable!()
+    };
+    let mut rng = Rng(7);
+    for _ in 0..20_000 {
+        let rpm = rng.next(1000.0, 11_000.0);
+        let j = rng.next(-0.6, 1.4);
+        let b = t.bracket(rpm);
+        let seg = t.segment(b, j);
+        assert!(
+            seg.j_lo <= j && j <= seg.j_hi,
+            "{j} outside its piece {seg:?}"
+        );
+        // Anywhere on the piece (not only at the J it was found for).
+        let k = rng.next(seg.j_lo.max(-2.0), seg.j_hi.min(3.0));
+        for j in [j, k] {
+            let want = t.at_bracket(b, j);
+            let got = seg.at(j);
+            assert!(
+                (got.ct - want.ct).abs() <= 1e-14,
+                "rpm {rpm} J {j}: {got:?} {want:?}"
+            );
+            assert!(
+                (got.cp - want.cp).abs() <= 1e-14,
+                "rpm {rpm} J {j}: {got:?} {want:?}"
+            );
+            assert_eq!(got.below_data, want.below_data, "rpm {rpm} J {j}");
+        }
+    }
+}
+
+fn vehicles() -> Vec<Vehicle> {
+    let prop = table();
+    let mut out: Vec<Vehicle> = Preset::ALL.iter().map(|p| p.vehicle(&prop)).collect();
+    let constant = Propeller::constant(0.2286, 0.11, 0.045).unwrap();
+    out.push(Preset::VTail.vehicle(&constant));
+    // A mixed vehicle: one constant propeller among table ones.
+    let mut mixed = Preset::Dihedral.vehicle(&prop);
+    mixed.motors[2].propeller = constant;
+    out.push(mixed);
+    out
+}
+
+#[test]
+fn fused_map_equals_the_per_motor_terms() {
+    let env = Environment {
+        wind_nav_m_s: DVec3::new(1.0, -2.0, 0.5),
+        ..Environment::default()
+    };
+    let mut rng = Rng(11);
+    let mut used = 0;
+    for v in vehicles() {
+        let model = Model::new(&v, &env);
+        for case in 0..400 {
+            let rpm: Vec<f64> = (0..v.motors.len())
+                .map(|i| {
+                    if case % 17 == 0 && i == 1 {
+                        0.0
+                    } else {
+                        rng.next(1500.0, 10_500.0)
+                    }
+                })
+                .collect();
+            let scale_v = if case % 3 == 0 { 0.3 } else { 12.0 };
+            let state = State {
+                position_nav_m: DVec3::ZERO,
+                velocity_nav_m_s: rng.vec(scale_v),
+                nav_from_body: DQuat::from_scaled_axis(rng.vec(1.5)),
+                rate_body_rad_s: rng.vec(if case % 3 == 0 { 0.2 } else { 8.0 }),
+            };
+            let mut held = Held::default();
+            model.hold(&rpm, DVec3::ZERO, DVec3::ZERO, &mut held);
+            let mut out = vec![MotorOutput::default(); v.motors.len()];
+            // The first stage finds the pieces and builds the map.
+            model.derivative_first(&state, &mut held, &mut out);
+            assert!(held.fused_current);
+            // Nearby states (as the later RK4 stages see them) and the start itself.
+            for k in 0..4 {
+                let air = state.nav_from_body.inverse()
+                    * (state.velocity_nav_m_s - env.wind_nav_m_s)
+                    + rng.vec(if k == 0 { 0.0 } else { 0.05 });
+                let w = state.rate_body_rad_s + rng.vec(if k == 0 { 0.0 } else { 0.05 });
+                let mut fused_out = vec![MotorOutput::default(); v.motors.len()];
+                let Some(fused) = held
+                    .fused
+                    .wrench::<true>(&model, &held, air, w, &mut fused_out)
+                else {
+                    continue;
+                };
+                used += 1;
+                let mut terms = Vec::new();
+                for (m, h) in model.motors.iter().zip(&held.motors) {
+                    terms.push(model.motor_terms::<false>(m, h, air, w));
+                }
+                let reference = model.motor_wrench_impl(&held, air, w, &mut Quiet);
+                let f_scale: f64 = terms.iter().map(|t| t.thrust_body_n.length()).sum();
+                let m_scale: f64 = terms
+                    .iter()
+                    .map(|t| {
+                        t.thrust_lever_n_m.length()
+                            + t.drag_torque_n_m.length()
+                            + t.gyroscopic_n_m.length()
+                    })
+                    .sum();
+                let df = (fused.force_body_n - reference.force_body_n).length();
+                let dm = (fused.moment_body_n_m - reference.moment_body_n_m).length();
+                assert!(df <= 1e-12 * f_scale.max(1e-300), "force {df} of {f_scale}");
+                assert!(
+                    dm <= 1e-12 * m_scale.max(1e-300),
+                    "moment {dm} of {m_scale}"
+                );
+                let want: Vec<MotorOutput> = terms.iter().map(|t| t.output).collect();
+                assert_eq!(fused_out, want);
+            }
+        }
+    }
+    // Most nearby states stay on their pieces, so the comparison ran.
+    assert!(used > 3000, "fused map held in only {used} cases");
+}
+
+#[test]
+fn a_step_by_the_fused_map_stays_with_the_reference_derivative() {
+    // The state derivative of the first stage equals the reference's to rounding.
+    let env = Environment::default();
+    let mut rng = Rng(5);
+    for v in vehicles() {
+        let model = Model::new(&v, &env);
+        for _ in 0..200 {
+            let rpm: Vec<f64> = (0..v.motors.len())
+                .map(|_| rng.next(2000.0, 10_000.0))
+                .collect();
+            let state = State {
+                position_nav_m: rng.vec(10.0),
+                velocity_nav_m_s: rng.vec(5.0),
+                nav_from_body: DQuat::from_scaled_axis(rng.vec(1.0)),
+                rate_body_rad_s: rng.vec(3.0),
+            };
+            let mut held = Held::default();
+            model.hold(&rpm, rng.vec(0.5), rng.vec(0.05), &mut held);
+            let mut out = vec![MotorOutput::default(); v.motors.len()];
+            let fast = model.derivative_first(&state, &mut held, &mut out);
+            let quiet = model.derivative_quiet(&state, &held);
+            let mut ref_out = vec![MotorOutput::default(); v.motors.len()];
+            let reference = model.derivative_reference(&state, &held, &mut ref_out);
+            assert_eq!(out, ref_out);
+            for d in [fast, quiet] {
+                let a = (d.d_velocity - reference.d_velocity).length();
+                let b = (d.d_rate - reference.d_rate).length();
+                assert!(
+                    a <= 1e-12 * (1.0 + reference.d_velocity.length()),
+                    "accel {a}"
+                );
+                assert!(
+                    b <= 1e-12 * (1.0 + reference.d_rate.length()),
+                    "angular accel {b}"
+                );
+                assert_eq!(d.d_attitude, reference.d_attitude);
+                assert_eq!(d.d_position, reference.d_position);
+            }
+        }
+    }
+}
