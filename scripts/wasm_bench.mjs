@@ -15,6 +15,10 @@ const { server, url } = await serveDist();
 const browser = await launch();
 const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
 await openApp(page, url, []);
+// Paused, the app draws no frames: the native runs get the machine to
+// themselves (a software-rendered frame loop would take both cores).
+await page.evaluate(() => window.tiltlab.setConfig({ paused: true }));
+await new Promise((r) => setTimeout(r, 1000));
 const n = [], w = [];
 for (let round = 0; round < 3; round++) {
   n.push(JSON.parse(execFileSync(native, ['bench', '--json', '--threads', '1']).toString()).steps_per_s);
