@@ -38,7 +38,8 @@ cargo xtask web
 # moment bars' pixels (teach). The control walker, first-use, lesson and
 # layout tests drive the same egui code on either backend and take most of
 # the time in software rendering (the walker alone about 10 minutes), so
-# they run once (CI took 31 minutes on 2 cores on 2026-12-17; README).
+# they run once (CI took 31 minutes on 2 cores on 2026-12-17, 51.5 after the
+# sweep, SIMD and 300-frame figures; README).
 stamp "browser tests (headless Chromium, webgl2: all)"
 TILTLAB_BACKEND=webgl2 node --test --test-concurrency=1 --test-reporter=spec tests/browser/
 stamp "browser tests (headless Chromium, webgpu: rendering, teach)"
