@@ -102,14 +102,21 @@ fn least_squares_residual(v: &Vehicle, env: &Environment) -> (f64, f64) {
     }
 }
 
+/// `--max-rpm` as given, refused unless a positive finite number (analyse,
+/// sweep, mix).
+pub fn check_max_rpm(max_rpm: f64) -> Result<f64, String> {
+    if max_rpm.is_finite() && max_rpm > 0.0 {
+        Ok(max_rpm)
+    } else {
+        Err(format!(
+            "--max-rpm: must be a positive number, got {max_rpm}"
+        ))
+    }
+}
+
 /// Analyses the scenario file of `args`.
 pub fn analyse(args: &Args) -> Result<Analysis, String> {
-    if !(args.max_rpm.is_finite() && args.max_rpm > 0.0) {
-        return Err(format!(
-            "--max-rpm: must be a positive number, got {}",
-            args.max_rpm
-        ));
-    }
+    check_max_rpm(args.max_rpm)?;
     let sc = tiltlab::formats::scenario::load(&args.scenario).map_err(|e| e.to_string())?;
     let (vehicle, env) = (&sc.vehicle, &sc.environment);
     let n = vehicle.motors.len();

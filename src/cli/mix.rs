@@ -50,8 +50,7 @@ pub fn compute(args: &Args) -> Result<Mix, String> {
     let file = args.scenario.display();
     let sc = tiltlab::formats::scenario::load(&args.scenario).map_err(|e| e.to_string())?;
     let max_rpm = match args.max_rpm {
-        Some(r) if r.is_finite() && r > 0.0 => r,
-        Some(r) => return Err(format!("--max-rpm: must be a positive number, got {r}")),
+        Some(r) => super::analyse::check_max_rpm(r)?,
         None => sc
             .controller
             .as_ref()

@@ -155,6 +155,8 @@ struct Base<'a> {
     max_rpm: f64,
     fly: Option<Experiment>,
     name: &'a str,
+    /// How many columns a row has (`columns`).
+    width: usize,
 }
 
 /// The row of grid row `row`.
@@ -171,8 +173,8 @@ fn row(b: &Base<'_>, row: u64) -> Vec<Cell> {
         Ok(a) => a,
         Err(e) => {
             cells.push(Cell::Bool(false));
-            let rest = n + 10 + usize::from(b.fly.is_some());
-            cells.extend(std::iter::repeat_n(Cell::Empty, rest));
+            // Every other column empty, the reason in the last (`error`).
+            cells.resize(b.width - 1, Cell::Empty);
             cells.push(Cell::Str(e));
             return cells;
         }
@@ -207,6 +209,7 @@ fn row(b: &Base<'_>, row: u64) -> Vec<Cell> {
         }
     }
     cells.push(error.map_or(Cell::Empty, Cell::Str));
+    debug_assert_eq!(cells.len(), b.width);
     cells
 }
 
@@ -227,12 +230,7 @@ fn fly(v: &Vehicle, env: &Environment, e: Experiment) -> (Option<f64>, Option<St
 
 fn grid_sweep(args: &Args, path: &std::path::Path) -> Result<(), String> {
     let parquet = format(args)?;
-    if !(args.max_rpm.is_finite() && args.max_rpm > 0.0) {
-        return Err(format!(
-            "--max-rpm: must be a positive number, got {}",
-            args.max_rpm
-        ));
-    }
+    super::analyse::check_max_rpm(args.max_rpm)?;
     let (k, n) = match &args.shard {
         Some(s) => parse_shard(s)?,
         None => (1, 1),
@@ -266,6 +264,7 @@ fn grid_sweep(args: &Args, path: &std::path::Path) -> Result<(), String> {
         max_rpm: args.max_rpm,
         fly: args.fly,
         name: &name,
+        width: columns.len(),
     };
     let bar = if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(end - start);

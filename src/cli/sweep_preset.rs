@@ -37,11 +37,7 @@ pub fn sweep(preset: Preset, tilt: &str, max_rpm: f64, json: bool) -> Result<(),
             ))
         }
     };
-    if !(max_rpm.is_finite() && max_rpm > 0.0) {
-        return Err(format!(
-            "--max-rpm: must be a positive number, got {max_rpm}"
-        ));
-    }
+    super::analyse::check_max_rpm(max_rpm)?;
     let tilts = parse_range(tilt)?;
     let points = tiltlab::studies::sweep::tilt_sweep(p, &tilts, max_rpm, 0);
     let mut rows = Vec::new();
