@@ -1,21 +1,10 @@
 //! `tiltlab analyse`: the paper's hexacopter (Du et al. 2015), the normal
 //! quad, motors out, the JSON keys and bad input.
 
-use super::{bin, tmp};
+use super::{bin, stdout_ok, tmp};
 
 fn analyse(args: &[&str]) -> serde_json::Value {
-    let out = bin()
-        .arg("analyse")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    serde_json::from_slice(&stdout_ok(bin().arg("analyse").args(args).arg("--json"))).unwrap()
 }
 
 fn normal_quad() -> std::path::PathBuf {

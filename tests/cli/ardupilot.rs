@@ -1,20 +1,16 @@
 //! `tiltlab ardupilot export`: the script of a scenario's mix, and a bad
 //! file refused by key (the factors themselves: tests/formats/ardupilot.rs).
 
-use crate::{bin, tmp};
+use crate::{bin, stdout_ok, tmp};
 
 #[test]
 fn the_cli_writes_the_script_and_refuses_a_bad_file_by_name() {
-    let out = bin()
-        .args(["ardupilot", "export", "scenarios/vtail_sequences.toml"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let lua = String::from_utf8(out.stdout).unwrap();
+    let lua = String::from_utf8(stdout_ok(bin().args([
+        "ardupilot",
+        "export",
+        "scenarios/vtail_sequences.toml",
+    ])))
+    .unwrap();
     assert_eq!(
         lua.matches("MotorsMatrix:add_motor_raw(").count(),
         4,

@@ -16,6 +16,17 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_tiltlab"))
 }
 
+/// Runs `cmd`, fails the test with its stderr unless it succeeds, and gives its stdout.
+fn stdout_ok(cmd: &mut Command) -> Vec<u8> {
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tiltlab-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
