@@ -42,11 +42,12 @@ impl FrameHistory {
 
     /// Adds one frame's start time, s (egui's input time).
     pub fn push_start(&mut self, t_s: f64) {
+        // A clock that is not finite or goes back starts the count again.
         if !t_s.is_finite() || self.starts_s.back().is_some_and(|&b| t_s < b) {
             self.starts_s.clear();
-            if !t_s.is_finite() {
-                return;
-            }
+        }
+        if !t_s.is_finite() {
+            return;
         }
         self.starts_s.push_back(t_s);
         while self
