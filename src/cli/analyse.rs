@@ -91,6 +91,11 @@ fn least_squares_residual(v: &Vehicle, env: &Environment) -> (f64, f64) {
         .map(|m| rpm_for_static_thrust(&m.propeller, env.air_density_kg_m3, share_n))
         .collect();
     let a = effectiveness::matrix(v, &rpm);
+    if !a.iter().all(|x| x.is_finite()) {
+        // A propeller with no static thrust has no hover speed (and nalgebra's
+        // SVD never ends on a matrix that is not finite): nothing is cancelled.
+        return (weight_n, 0.0);
+    }
     let mut target = nalgebra::DVector::zeros(6);
     target[2] = -weight_n;
     match a.clone().svd(true, true).solve(&target, 1e-12) {

@@ -82,6 +82,10 @@ enum Command {
         /// Threads for the sweep (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Also time the batched simulator with this many vehicles stepped
+        /// side by side on one thread (`batch_steps_per_s`).
+        #[arg(long, value_name = "N")]
+        batch: Option<usize>,
     },
     /// One hour (or --hours) of uncontrolled flight from trim per preset: no NaN, or the guard's message.
     Longrun {
@@ -290,7 +294,11 @@ pub fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
-        Command::Bench { json, threads } => bench::run(json, threads),
+        Command::Bench {
+            json,
+            threads,
+            batch,
+        } => bench::run(json, threads, batch),
         Command::Sweep(args) => sweep::run(&args),
         Command::Px4 {
             command: Px4Command::Export { scenario },

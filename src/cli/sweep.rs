@@ -159,8 +159,8 @@ struct Base<'a> {
     width: usize,
 }
 
-/// The row of grid row `row`.
-fn row(b: &Base<'_>, row: u64) -> Vec<Cell> {
+/// The row of grid row `row`, and the trimmed vehicle to fly there (with `--fly`).
+fn row(b: &Base<'_>, row: u64) -> (Vec<Cell>, Option<Vehicle>) {
     let point = b.grid.point(row);
     let (v, max_rpm) = b.grid.apply(b.vehicle, b.max_rpm, &point);
     let mut cells: Vec<Cell> = point.iter().map(|x| Cell::F64(*x)).collect();
@@ -176,7 +176,7 @@ fn row(b: &Base<'_>, row: u64) -> Vec<Cell> {
             // Every other column empty, the reason in the last (`error`).
             cells.resize(b.width - 1, Cell::Empty);
             cells.push(Cell::Str(e));
-            return cells;
+            return (cells, None);
         }
     };
     let opt = |x: Option<f64>| x.map_or(Cell::Empty, Cell::F64);
@@ -198,34 +198,63 @@ fn row(b: &Base<'_>, row: u64) -> Vec<Cell> {
         opt(a.hover_power_w),
         Cell::F64(a.thrust_to_weight),
     ]);
-    let mut error = a.trim_error.clone();
-    if let Some(e) = b.fly {
+    let mut to_fly = None;
+    if b.fly.is_some() {
+        // Filled in by `fly_rows`, which flies the chunk's trimmed points together.
+        cells.push(Cell::Empty);
         if a.trim_rpm.is_some() {
-            let (peak, why) = fly(&v, b.env, e);
-            cells.push(opt(peak));
-            error = why;
-        } else {
-            cells.push(Cell::Empty);
+            to_fly = Some(v);
         }
     }
-    cells.push(error.map_or(Cell::Empty, Cell::Str));
+    cells.push(a.trim_error.clone().map_or(Cell::Empty, Cell::Str));
     debug_assert_eq!(cells.len(), b.width);
-    cells
+    (cells, to_fly)
 }
 
-/// The peak body rate of `v` flown from trim through `e`, and why the flight stopped early.
-fn fly(v: &Vehicle, env: &Environment, e: Experiment) -> (Option<f64>, Option<String>) {
-    let prop = &v.motors[0].propeller;
-    let mut sc = experiments::scenario(Preset::Normal, e, prop);
-    sc.vehicle = v.clone();
-    sc.environment = *env;
-    match sc.run_collect(1) {
-        Ok((records, outcome)) => (
-            Some(experiments::manoeuvre_peak_rate(e, &records)),
-            outcome.stopped.map(|s| format!("--fly {e}: {s}")),
-        ),
-        Err(err) => (None, Some(format!("--fly {e}: {err}"))),
+/// Flies each row's trimmed vehicle from trim through `e` (side by side,
+/// [`tiltlab::studies::sweep::fly_indexed`]) and writes its peak body rate
+/// into the row's `--fly` column and why the flight stopped early, if it
+/// did, into its `error` column.
+fn fly_rows(
+    rows: Vec<(Vec<Cell>, Option<Vehicle>)>,
+    env: &Environment,
+    e: Experiment,
+    threads: usize,
+) -> Vec<Vec<Cell>> {
+    let flights: Vec<(usize, &Vehicle)> = rows
+        .iter()
+        .enumerate()
+        .filter_map(|(i, (_, v))| v.as_ref().map(|v| (i, v)))
+        .collect();
+    let make = |k: usize| {
+        let v = flights[k].1;
+        let mut sc = experiments::scenario(Preset::Normal, e, &v.motors[0].propeller);
+        sc.vehicle = v.clone();
+        sc.environment = *env;
+        sc
+    };
+    let flown = tiltlab::studies::sweep::fly_indexed(
+        flights.len(),
+        threads,
+        make,
+        |_| experiments::PeakRate::of_manoeuvre(e),
+        |p, r| p.push(r),
+    );
+    let rows_flown: Vec<usize> = flights.iter().map(|(i, _)| *i).collect();
+    let mut rows: Vec<Vec<Cell>> = rows.into_iter().map(|(cells, _)| cells).collect();
+    for (i, result) in rows_flown.into_iter().zip(flown) {
+        let (peak, why) = match result {
+            Ok((p, outcome)) => (
+                Cell::F64(p.peak_rad_s),
+                outcome.stopped.map(|s| format!("--fly {e}: {s}")),
+            ),
+            Err(err) => (Cell::Empty, Some(format!("--fly {e}: {err}"))),
+        };
+        let n = rows[i].len();
+        rows[i][n - 2] = peak;
+        rows[i][n - 1] = why.map_or(Cell::Empty, Cell::Str);
     }
+    rows
 }
 
 fn grid_sweep(args: &Args, path: &std::path::Path) -> Result<(), String> {
@@ -284,6 +313,10 @@ fn grid_sweep(args: &Args, path: &std::path::Path) -> Result<(), String> {
         let rows = tiltlab::studies::sweep::map_indexed(len as usize, threads, |j| {
             row(&base, at + j as u64)
         });
+        let rows = match args.fly {
+            Some(e) => fly_rows(rows, &sc.environment, e, threads),
+            None => rows.into_iter().map(|(cells, _)| cells).collect(),
+        };
         sink.write(&rows)
             .map_err(|e| format!("{}: {e}", out.display()))?;
         bar.inc(len);

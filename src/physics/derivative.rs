@@ -1,15 +1,33 @@
 //! The state derivative the integrator uses (MODEL.md, "Rigid body"), by
 //! the per-motor terms ([`Model::derivative_impl`], the reference, which a
 //! moment breakdown sees term by term) or, inside a step, by the motors'
-//! fused map ([`crate::physics::fused`]) where it holds.
+//! fused map ([`crate::physics::fused`]) where it holds. The arithmetic
+//! after the motors (airspeed, rigid body) is [`crate::physics::kernel`]'s,
+//! which the batched simulator shares.
 
-use glam::{DMat3, DQuat, DVec3};
+use glam::DVec3;
 
 use crate::physics::dynamics::{
     Deriv, Held, Model, MotorOutput, Outputs, Quiet, Sink, State, Wrench,
 };
+use crate::physics::kernel::{self, Body, KDeriv, KState};
+use crate::physics::lanes::{M3, V3};
 
 impl Model {
+    /// The body's constants as the kernel takes them.
+    #[inline(always)]
+    pub(crate) fn body(&self) -> Body<f64> {
+        Body {
+            inv_mass_per_kg: self.inv_mass_per_kg,
+            inertia_kg_m2: self.inertia_kg_m2.into(),
+            inv_inertia: self.inv_inertia.into(),
+            gravity_m_s2: self.gravity_m_s2,
+            wind_nav_m_s: self.wind_nav_m_s.into(),
+            drag_linear: self.drag_linear,
+            drag_quadratic: self.drag_quadratic,
+        }
+    }
+
     /// The derivative at the start of a step (the first RK4 stage), writing
     /// each motor's output: moves each motor to the table's piece around its
     /// J here if it left it, rebuilds the fused map if a speed or a piece
@@ -21,9 +39,10 @@ impl Model {
         held: &mut Held,
         outputs: &mut [MotorOutput],
     ) -> Deriv {
-        let body_from_nav = DMat3::from_quat(s.nav_from_body).transpose();
-        let air_body = body_from_nav * (s.velocity_nav_m_s - self.wind_nav_m_s);
-        let w = s.rate_body_rad_s;
+        let ks = KState::from(*s);
+        let body = self.body();
+        let (body_from_nav, air) = kernel::body_air(&ks, body.wind_nav_m_s);
+        let (air_body, w) = (DVec3::from(air), s.rate_body_rad_s);
         let mut motors = None;
         if held.fused_current {
             motors = held.fused.wrench::<true>(self, held, air_body, w, outputs);
@@ -42,16 +61,17 @@ impl Model {
             Some(m) => m,
             None => self.motor_wrench_impl(held, air_body, w, &mut Outputs(outputs)),
         };
-        self.rigid_body(s, &body_from_nav, air_body, motors, held, &mut Quiet)
+        self.rigid_body(&ks, &body, &body_from_nav, air, motors, held, &mut Quiet)
     }
 
     /// The derivative without the per-motor outputs (inner RK4 stages), by
     /// the fused map where it holds (call after [`Self::derivative_first`]).
     #[inline]
     pub fn derivative_quiet(&self, s: &State, held: &Held) -> Deriv {
-        let body_from_nav = DMat3::from_quat(s.nav_from_body).transpose();
-        let air_body = body_from_nav * (s.velocity_nav_m_s - self.wind_nav_m_s);
-        let w = s.rate_body_rad_s;
+        let ks = KState::from(*s);
+        let body = self.body();
+        let (body_from_nav, air) = kernel::body_air(&ks, body.wind_nav_m_s);
+        let (air_body, w) = (DVec3::from(air), s.rate_body_rad_s);
         let fused = if held.fused_current {
             held.fused.wrench::<false>(self, held, air_body, w, &mut [])
         } else {
@@ -61,7 +81,7 @@ impl Model {
             Some(m) => m,
             None => self.motor_wrench_impl(held, air_body, w, &mut Quiet),
         };
-        self.rigid_body(s, &body_from_nav, air_body, motors, held, &mut Quiet)
+        self.rigid_body(&ks, &body, &body_from_nav, air, motors, held, &mut Quiet)
     }
 
     /// The derivative at `s` by the per-motor terms only (no fused map), writing each motor's output.
@@ -78,64 +98,90 @@ impl Model {
     /// The state derivative, showing `sink` every motor's terms and the body's wrench.
     #[inline(always)]
     pub(crate) fn derivative_impl<S: Sink>(&self, s: &State, held: &Held, sink: &mut S) -> Deriv {
-        let q = s.nav_from_body;
-        let body_from_nav = DMat3::from_quat(q).transpose();
-        let air_body = body_from_nav * (s.velocity_nav_m_s - self.wind_nav_m_s);
-        let w = s.rate_body_rad_s;
-        let motors = self.motor_wrench_impl(held, air_body, w, sink);
-        self.rigid_body(s, &body_from_nav, air_body, motors, held, sink)
+        let ks = KState::from(*s);
+        let body = self.body();
+        let (body_from_nav, air) = kernel::body_air(&ks, body.wind_nav_m_s);
+        let motors = self.motor_wrench_impl(held, air.into(), s.rate_body_rad_s, sink);
+        self.rigid_body(&ks, &body, &body_from_nav, air, motors, held, sink)
     }
 
     /// The derivative of a state given its attitude matrix, body airspeed and
-    /// the motors' wrench: disturbances and body drag added, then eqs. 5, 6,
-    /// 20-22 and 27; `sink` sees the body's whole wrench.
+    /// the motors' wrench: disturbances added, then [`kernel::rigid_body`];
+    /// `sink` sees the body's whole wrench.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn rigid_body<S: Sink>(
         &self,
-        s: &State,
-        body_from_nav: &DMat3,
-        air_body: DVec3,
+        s: &KState<f64>,
+        body: &Body<f64>,
+        body_from_nav: &M3<f64>,
+        air_body: V3<f64>,
         motors: Wrench,
         held: &Held,
         sink: &mut S,
     ) -> Deriv {
-        let q = s.nav_from_body;
-        let w = s.rate_body_rad_s;
-        let mut force_body = motors.force_body_n + held.force_dist_body_n;
-        if self.drag_linear != 0.0 || self.drag_quadratic != 0.0 {
-            // Body drag acts at the centre of gravity: a force, no moment.
-            force_body -= (self.drag_linear + self.drag_quadratic * air_body.length()) * air_body;
-        }
-        let moment_body = motors.moment_body_n_m + held.torque_dist_body_n_m;
+        let force = motors.force_body_n + held.force_dist_body_n;
+        let moment = motors.moment_body_n_m + held.torque_dist_body_n_m;
+        let (d, force) = kernel::rigid_body(
+            s,
+            body,
+            body_from_nav,
+            air_body,
+            force.into(),
+            moment.into(),
+        );
         sink.body(Wrench {
-            force_body_n: force_body,
-            moment_body_n_m: moment_body,
+            force_body_n: force.into(),
+            moment_body_n_m: moment,
         });
-        let accel_nav = body_from_nav.transpose() * (force_body * self.inv_mass_per_kg)
-            + DVec3::new(0.0, 0.0, self.gravity_m_s2);
-        let iw = self.inertia_kg_m2 * w;
-        let d_rate = (moment_body - w.cross(iw)) * self.inv_inertia;
-        let d_attitude = half_product_with_rate(q, w);
-        Deriv {
-            d_position: s.velocity_nav_m_s,
-            d_velocity: accel_nav,
-            d_attitude,
-            d_rate,
+        d.into()
+    }
+}
+
+impl From<State> for KState<f64> {
+    #[inline(always)]
+    fn from(s: State) -> Self {
+        Self {
+            position_nav_m: s.position_nav_m.into(),
+            velocity_nav_m_s: s.velocity_nav_m_s.into(),
+            nav_from_body: s.nav_from_body.into(),
+            rate_body_rad_s: s.rate_body_rad_s.into(),
         }
     }
 }
 
-/// `0.5 q (0, w)`, the attitude rate (MODEL.md, "Rigid body"): glam's
-/// quaternion product written out with the zero scalar part of `(0, w)`
-/// dropped (its products are exact zeros, so the sums are the same).
-#[inline(always)]
-fn half_product_with_rate(q: DQuat, w: DVec3) -> DQuat {
-    let (x0, y0, z0, w0) = (q.x, q.y, q.z, q.w);
-    let (x1, y1, z1) = (w.x, w.y, w.z);
-    DQuat::from_xyzw(
-        w0 * x1 + y0 * z1 - z0 * y1,
-        w0 * y1 - x0 * z1 + z0 * x1,
-        w0 * z1 + x0 * y1 - y0 * x1,
-        -(x0 * x1) - y0 * y1 - z0 * z1,
-    ) * 0.5
+impl From<KState<f64>> for State {
+    #[inline(always)]
+    fn from(s: KState<f64>) -> Self {
+        Self {
+            position_nav_m: s.position_nav_m.into(),
+            velocity_nav_m_s: s.velocity_nav_m_s.into(),
+            nav_from_body: s.nav_from_body.into(),
+            rate_body_rad_s: s.rate_body_rad_s.into(),
+        }
+    }
+}
+
+impl From<KDeriv<f64>> for Deriv {
+    #[inline(always)]
+    fn from(d: KDeriv<f64>) -> Self {
+        Self {
+            d_position: d.d_position.into(),
+            d_velocity: d.d_velocity.into(),
+            d_attitude: d.d_attitude.into(),
+            d_rate: d.d_rate.into(),
+        }
+    }
+}
+
+impl From<Deriv> for KDeriv<f64> {
+    #[inline(always)]
+    fn from(d: Deriv) -> Self {
+        Self {
+            d_position: d.d_position.into(),
+            d_velocity: d.d_velocity.into(),
+            d_attitude: d.d_attitude.into(),
+            d_rate: d.d_rate.into(),
+        }
+    }
 }

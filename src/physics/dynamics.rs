@@ -451,16 +451,3 @@ impl Sink for Outputs<'_> {
         }
     }
 }
-
-impl State {
-    /// `self + k * d`, the RK4 stage update.
-    #[inline]
-    pub(crate) fn advanced(&self, d: &Deriv, k: f64) -> State {
-        State {
-            position_nav_m: self.position_nav_m + d.d_position * k,
-            velocity_nav_m_s: self.velocity_nav_m_s + d.d_velocity * k,
-            nav_from_body: self.nav_from_body + d.d_attitude * k,
-            rate_body_rad_s: self.rate_body_rad_s + d.d_rate * k,
-        }
-    }
-}

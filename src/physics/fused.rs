@@ -15,91 +15,97 @@
 //! multiply-add per motor. When any J leaves its piece, or the rotor-drag
 //! option is on, the caller falls back to the per-motor terms.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use glam::DVec3;
 
 use crate::physics::dynamics::{Held, Model, MotorOutput, PropModel, Wrench};
-use crate::physics::propeller::{clamp_j, Coefficients, LinearSegment};
+use crate::physics::kernel::{self, MotorMap, MotorSum};
+use crate::physics::lanes::V3;
+use crate::physics::propeller::{Coefficients, LinearSegment};
 
-/// One motor's part of [`FusedMotors`].
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct FusedMotor {
-    /// Unit thrust direction d (body).
-    dir_body: DVec3,
-    /// r x d (body), m.
-    r_cross_d: DVec3,
-    /// 1 / (n D), or 0 at standstill.
-    inv_n_d: f64,
-    /// The piece of the table the map holds on, J from `j_lo` to `j_hi`,
-    /// linear in `x = clamp(J, j_floor, j_ceil)` (see [`LinearSegment`]).
-    j_lo: f64,
-    j_hi: f64,
-    j_floor: f64,
-    j_ceil: f64,
-    /// The force per unit x, `(ct1 n^2 rho D^4) d`, N.
-    force_per_j_n: DVec3,
-    /// The moment per unit x, `(ct1 n^2 rho D^4) (r x d) - s (cp1 n^2 rho D^5 / 2 pi) d`, N m.
-    moment_per_j_n_m: DVec3,
-}
+/// Where the next map's [`FusedMotors::id`] comes from.
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
 /// The motors' wrench as an affine map of their J (see the module docs).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub(crate) struct FusedMotors {
-    motors: Vec<FusedMotor>,
-    /// The wrench at J = 0 on every motor's piece and w = 0, body.
-    force0_body_n: DVec3,
-    moment0_body_n_m: DVec3,
-    /// The rotors' total angular momentum `sum h`, body, kg m^2/s.
-    momentum_body: DVec3,
+    pub(crate) motors: Vec<MotorMap<f64>>,
+    pub(crate) sum: MotorSum<f64>,
     /// False when the map does not apply (rotor drag on, or not built yet).
-    usable: bool,
+    pub(crate) usable: bool,
+    /// Unique to each build of a map in this process (0: never built), so
+    /// that a copy of it (the batched simulator's lanes) knows when it is stale.
+    pub(crate) id: u64,
+}
+
+impl Default for FusedMotors {
+    fn default() -> Self {
+        let zero = V3::splat(DVec3::ZERO);
+        Self {
+            motors: Vec::new(),
+            sum: MotorSum {
+                force0_body_n: zero,
+                moment0_body_n_m: zero,
+                momentum_body: zero,
+            },
+            usable: false,
+            id: 0,
+        }
+    }
 }
 
 impl FusedMotors {
     /// Rebuilds the map from the held speeds and pieces of `held`.
     pub(crate) fn rebuild(&mut self, model: &Model, held: &Held) {
         self.motors.clear();
-        self.force0_body_n = DVec3::ZERO;
-        self.moment0_body_n_m = DVec3::ZERO;
-        self.momentum_body = DVec3::ZERO;
+        self.id = NEXT_ID.fetch_add(1, Ordering::Relaxed);
+        let mut force0 = DVec3::ZERO;
+        let mut moment0 = DVec3::ZERO;
+        let mut momentum = DVec3::ZERO;
         self.usable = model.rotor_drag == 0.0 && held.motors.len() == model.motors.len();
-        if !self.usable {
-            return;
+        if self.usable {
+            for (m, h) in model.motors.iter().zip(&held.motors) {
+                let seg = match &m.prop {
+                    PropModel::Table(_) => h.segment,
+                    PropModel::Constant { ct, cp } => LinearSegment {
+                        j_lo: f64::NEG_INFINITY,
+                        j_hi: f64::INFINITY,
+                        ct0: *ct,
+                        ct1: 0.0,
+                        cp0: *cp,
+                        cp1: 0.0,
+                        ..LinearSegment::EMPTY
+                    },
+                };
+                let (ct0, ct1, cp0, cp1) = (seg.ct0, seg.ct1, seg.cp0, seg.cp1);
+                // F = thrust_scale CT, Q = torque_scale CP (eqs. 8, 9, 10, 15).
+                let thrust_scale = h.n_sq * m.thrust_factor;
+                let torque_scale = h.n_sq * m.torque_factor;
+                let s = m.spin_sign;
+                let (f0, f1) = (ct0 * thrust_scale, ct1 * thrust_scale);
+                let (q0, q1) = (cp0 * torque_scale, cp1 * torque_scale);
+                force0 += f0 * m.dir_body;
+                moment0 += f0 * m.r_cross_d - (s * q0) * m.dir_body;
+                momentum += h.momentum_body;
+                self.motors.push(MotorMap {
+                    dir_body: m.dir_body.into(),
+                    r_cross_d: m.r_cross_d.into(),
+                    inv_n_d: h.inv_n_d,
+                    j_lo: seg.j_lo,
+                    j_hi: seg.j_hi,
+                    j_floor: seg.j_floor,
+                    j_ceil: seg.j_ceil,
+                    force_per_j_n: (f1 * m.dir_body).into(),
+                    moment_per_j_n_m: (f1 * m.r_cross_d - (s * q1) * m.dir_body).into(),
+                });
+            }
         }
-        for (m, h) in model.motors.iter().zip(&held.motors) {
-            let seg = match &m.prop {
-                PropModel::Table(_) => h.segment,
-                PropModel::Constant { ct, cp } => LinearSegment {
-                    j_lo: f64::NEG_INFINITY,
-                    j_hi: f64::INFINITY,
-                    ct0: *ct,
-                    ct1: 0.0,
-                    cp0: *cp,
-                    cp1: 0.0,
-                    ..LinearSegment::EMPTY
-                },
-            };
-            let (ct0, ct1, cp0, cp1) = (seg.ct0, seg.ct1, seg.cp0, seg.cp1);
-            // F = thrust_scale CT, Q = torque_scale CP (eqs. 8, 9, 10, 15).
-            let thrust_scale = h.n_sq * m.thrust_factor;
-            let torque_scale = h.n_sq * m.torque_factor;
-            let s = m.spin_sign;
-            let (f0, f1) = (ct0 * thrust_scale, ct1 * thrust_scale);
-            let (q0, q1) = (cp0 * torque_scale, cp1 * torque_scale);
-            self.force0_body_n += f0 * m.dir_body;
-            self.moment0_body_n_m += f0 * m.r_cross_d - (s * q0) * m.dir_body;
-            self.momentum_body += h.momentum_body;
-            self.motors.push(FusedMotor {
-                dir_body: m.dir_body,
-                r_cross_d: m.r_cross_d,
-                inv_n_d: h.inv_n_d,
-                j_lo: seg.j_lo,
-                j_hi: seg.j_hi,
-                j_floor: seg.j_floor,
-                j_ceil: seg.j_ceil,
-                force_per_j_n: f1 * m.dir_body,
-                moment_per_j_n_m: f1 * m.r_cross_d - (s * q1) * m.dir_body,
-            });
-        }
+        self.sum = MotorSum {
+            force0_body_n: force0.into(),
+            moment0_body_n_m: moment0.into(),
+            momentum_body: momentum.into(),
+        };
     }
 
     /// The motors' wrench at body airspeed `air_body_m_s` and rates
@@ -118,18 +124,18 @@ impl FusedMotors {
         if !self.usable {
             return None;
         }
-        let mut force = self.force0_body_n;
-        let mut moment = self.moment0_body_n_m;
-        let mut inside = true;
-        for (i, f) in self.motors.iter().enumerate() {
-            // V = (v_b + w x r - wind_b) . d (eq. 12, corrected); J = V / (n D) (eq. 7).
-            let v_axial = air_body_m_s.dot(f.dir_body) + rate_body_rad_s.dot(f.r_cross_d);
-            let j = v_axial * f.inv_n_d;
-            inside &= j >= f.j_lo && j <= f.j_hi;
-            let x = clamp_j(j, f.j_floor, f.j_ceil);
-            force += x * f.force_per_j_n;
-            moment += x * f.moment_per_j_n_m;
-            if OUTPUTS {
+        let (force, moment, inside) = kernel::fused_wrench(
+            &self.sum,
+            &self.motors,
+            air_body_m_s.into(),
+            rate_body_rad_s.into(),
+        );
+        if OUTPUTS {
+            for (i, f) in self.motors.iter().enumerate() {
+                // The same J as the map's (the same operations).
+                let v_axial = V3::from(air_body_m_s).dot(f.dir_body)
+                    + V3::from(rate_body_rad_s).dot(f.r_cross_d);
+                let j = v_axial * f.inv_n_d;
                 if let (Some(out), Some(m), Some(h)) =
                     (outputs.get_mut(i), model.motors.get(i), held.motors.get(i))
                 {
@@ -145,11 +151,9 @@ impl FusedMotors {
                 }
             }
         }
-        // -w x h summed over the rotors (eqs. 24-26, corrected).
-        moment -= rate_body_rad_s.cross(self.momentum_body);
         inside.then_some(Wrench {
-            force_body_n: force,
-            moment_body_n_m: moment,
+            force_body_n: force.into(),
+            moment_body_n_m: moment.into(),
         })
     }
 }

@@ -11,6 +11,7 @@
 
 pub mod acai;
 pub mod axes;
+pub mod batch;
 pub mod control;
 mod derivative;
 pub mod dynamics;
@@ -18,18 +19,22 @@ pub mod effectiveness;
 pub mod error;
 pub mod frames;
 pub(crate) mod fused;
+pub(crate) mod kernel;
+pub(crate) mod lanes;
 pub mod mixer;
 pub mod moments;
 pub mod names;
 pub mod presets;
 pub mod propeller;
 pub mod run;
+mod run_batch;
 pub mod sequences;
 pub mod sim;
 pub mod trim;
 pub mod vehicle;
 
 pub use axes::{Axis, PerAxis};
+pub use batch::BatchSimulator;
 pub use dynamics::{MotorOutput, State, Wrench};
 pub use error::ModelError;
 pub use propeller::{Coefficients, Propeller, PropellerTable};

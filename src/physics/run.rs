@@ -274,125 +274,33 @@ impl Scenario {
     ///
     /// One `Result`: an input the model refuses (no trim, a controller it
     /// cannot build) or the sink's own error ends it with `Err`; a divergence
-    /// is part of the outcome.
+    /// is part of the outcome. [`Scenario::run_batch`] flies many scenarios
+    /// this way side by side, with the same records.
     pub fn run<E: From<ModelError>>(
         &self,
         every: u64,
         mut sink: impl FnMut(&StepRecord) -> Result<(), E>,
     ) -> Result<RunOutcome, E> {
-        let every = every.max(1);
-        for (i, f) in self.run.failures.iter().enumerate() {
-            f.validate(&format!("run.failures[{i}]"), self.vehicle.motors.len())?;
-        }
-        let (vehicle, initial, base) = self.trimmed()?;
-        let drive = self
-            .run
-            .sequence_drive(&vehicle, &self.environment, &base)?;
-        let drive = drive.as_ref();
-        let mut sim = Simulator::new(vehicle.clone(), self.environment, self.run.dt_s)?;
-        let mut controller = match &self.controller {
-            Some(g) => Some(Controller::new(&vehicle, &self.environment, g.clone())?),
-            None => None,
-        };
-        if let Some(c) = &mut controller {
-            c.reset(&initial);
-        }
-        sim.reset(initial, &base);
-        let n_steps = self.run.step_count();
+        let (mut flight, mut sim) = Flight::start(self, every)?;
         let mut inputs = Inputs::default();
-        let mut record = StepRecord {
-            t_s: 0.0,
-            state: initial,
-            motors: Vec::new(),
-        };
-        let mut written = 0;
-        let mut stopped = None;
-        let mut notes = Vec::new();
-        let mut failures: Vec<(u64, FailureEvent)> = self
-            .run
-            .failures
-            .iter()
-            .map(|f| (f.first_step(self.run.dt_s), *f))
-            .collect();
-        // Stable: events on the same step apply in file order.
-        failures.sort_by_key(|(k, _)| *k);
-        let mut next_failure = 0;
-        for k in 0..=n_steps {
-            while next_failure < failures.len() && failures[next_failure].0 <= k {
-                let (_, f) = failures[next_failure];
-                next_failure += 1;
-                notes.push(self.apply_failure(&f, k, &mut sim, controller.as_mut())?);
-            }
-            match &mut controller {
-                None => self
-                    .run
-                    .inputs_with_sequences_at(k, &base, drive, &mut inputs),
-                Some(c) => {
-                    let rpm = c.update(sim.state(), &self.run.setpoint_at(k), self.run.dt_s);
-                    self.run
-                        .inputs_with_sequences_at(k, rpm, drive, &mut inputs);
-                }
-            }
+        for k in 0..=flight.n_steps {
+            flight.prepare(k, &mut sim, &mut inputs)?;
             let before = *sim.state();
-            if k < n_steps {
+            if k < flight.n_steps {
                 if let Err(e) = sim.step(&inputs) {
-                    stopped = Some(e);
+                    flight.stopped = Some(e);
                 }
             } else {
                 sim.evaluate(&inputs);
             }
-            if k % every == 0 || k == n_steps {
-                record.t_s = k as f64 * self.run.dt_s;
-                record.state = before;
-                record.motors.clear();
-                record.motors.extend_from_slice(sim.motor_outputs());
-                sink(&record)?;
-                written += 1;
+            if flight.due(k) {
+                flight.record(k, before, &sim, true, &mut sink)?;
             }
-            if stopped.is_some() {
+            if flight.stopped.is_some() {
                 break;
             }
         }
-        Ok(RunOutcome {
-            base_rpm: base,
-            records: written,
-            stopped,
-            notes,
-        })
-    }
-
-    /// Puts motor `f.motor` in its new state at step `k` and, under the
-    /// controller, spreads the work over the motors still working (as PX4
-    /// does on a motor failure). Returns what happened, in words.
-    fn apply_failure(
-        &self,
-        f: &FailureEvent,
-        k: u64,
-        sim: &mut Simulator,
-        controller: Option<&mut Controller>,
-    ) -> Result<String, ModelError> {
-        let mut v = sim.vehicle().clone();
-        v.motors[f.motor].state = f.state;
-        sim.set_vehicle(v.clone())?;
-        let what = match f.state {
-            MotorState::Working => "works again".to_owned(),
-            MotorState::Failed => "failed".to_owned(),
-            MotorState::Stuck { rpm } => format!("stuck at {rpm} rpm"),
-        };
-        let mut note = format!(
-            "t = {:.3} s: motor {} {what}",
-            k as f64 * self.run.dt_s,
-            f.motor + 1
-        );
-        if let Some(c) = controller {
-            match c.reallocate(&v, &self.environment) {
-                Ok(()) => note.push_str("; the controller now allocates over the working motors"),
-                Err(e) => note.push_str(&format!(
-                    "; the controller cannot hold the attitude without it ({e}) and keeps its old allocation"
-                )),
-            }
-        }
-        Ok(note)
+        Ok(flight.outcome())
     }
 
     /// Runs and collects every `every`-th record.
@@ -404,4 +312,165 @@ impl Scenario {
         })?;
         Ok((records, outcome))
     }
+}
+
+/// One scenario's flight under way: what [`Scenario::run`] keeps from step
+/// to step besides the simulator (which the caller steps, alone or in a
+/// [`crate::physics::batch::BatchSimulator`]).
+pub(crate) struct Flight<'a> {
+    sc: &'a Scenario,
+    every: u64,
+    pub n_steps: u64,
+    base: Vec<f64>,
+    drive: Option<SequenceDrive>,
+    controller: Option<Controller>,
+    /// Failure events by step (stable: events on the same step apply in file order).
+    failures: Vec<(u64, FailureEvent)>,
+    next_failure: usize,
+    record: StepRecord,
+    written: u64,
+    notes: Vec<String>,
+    /// Why the run stopped early (a divergence), if it did.
+    pub stopped: Option<ModelError>,
+}
+
+impl<'a> Flight<'a> {
+    /// Checks the run, trims, and builds the simulator (reset to the initial state) and controller.
+    pub fn start(sc: &'a Scenario, every: u64) -> Result<(Self, Simulator), ModelError> {
+        for (i, f) in sc.run.failures.iter().enumerate() {
+            f.validate(&format!("run.failures[{i}]"), sc.vehicle.motors.len())?;
+        }
+        let (vehicle, initial, base) = sc.trimmed()?;
+        let drive = sc.run.sequence_drive(&vehicle, &sc.environment, &base)?;
+        let mut sim = Simulator::new(vehicle.clone(), sc.environment, sc.run.dt_s)?;
+        let mut controller = match &sc.controller {
+            Some(g) => Some(Controller::new(&vehicle, &sc.environment, g.clone())?),
+            None => None,
+        };
+        if let Some(c) = &mut controller {
+            c.reset(&initial);
+        }
+        sim.reset(initial, &base);
+        let mut failures: Vec<(u64, FailureEvent)> = sc
+            .run
+            .failures
+            .iter()
+            .map(|f| (f.first_step(sc.run.dt_s), *f))
+            .collect();
+        failures.sort_by_key(|(k, _)| *k);
+        let flight = Self {
+            sc,
+            every: every.max(1),
+            n_steps: sc.run.step_count(),
+            base,
+            drive,
+            controller,
+            failures,
+            next_failure: 0,
+            record: StepRecord {
+                t_s: 0.0,
+                state: initial,
+                motors: Vec::new(),
+            },
+            written: 0,
+            notes: Vec::new(),
+            stopped: None,
+        };
+        Ok((flight, sim))
+    }
+
+    /// Applies the failure events of step `k` to `sim` and writes step `k`'s inputs.
+    pub fn prepare(
+        &mut self,
+        k: u64,
+        sim: &mut Simulator,
+        inputs: &mut Inputs,
+    ) -> Result<(), ModelError> {
+        let sc = self.sc;
+        while self.next_failure < self.failures.len() && self.failures[self.next_failure].0 <= k {
+            let (_, f) = self.failures[self.next_failure];
+            self.next_failure += 1;
+            let note = apply_failure(sc, &f, k, sim, self.controller.as_mut())?;
+            self.notes.push(note);
+        }
+        let drive = self.drive.as_ref();
+        match &mut self.controller {
+            None => sc
+                .run
+                .inputs_with_sequences_at(k, &self.base, drive, inputs),
+            Some(c) => {
+                let rpm = c.update(sim.state(), &sc.run.setpoint_at(k), sc.run.dt_s);
+                sc.run.inputs_with_sequences_at(k, rpm, drive, inputs);
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether step `k` is recorded.
+    pub fn due(&self, k: u64) -> bool {
+        k.is_multiple_of(self.every) || k == self.n_steps
+    }
+
+    /// Hands `sink` step `k`'s record: the state `before` the step and, with
+    /// `motors`, the motors' outputs there (as `sim` holds them).
+    pub fn record<E>(
+        &mut self,
+        k: u64,
+        before: State,
+        sim: &Simulator,
+        motors: bool,
+        sink: &mut impl FnMut(&StepRecord) -> Result<(), E>,
+    ) -> Result<(), E> {
+        self.record.t_s = k as f64 * self.sc.run.dt_s;
+        self.record.state = before;
+        self.record.motors.clear();
+        if motors {
+            self.record.motors.extend_from_slice(sim.motor_outputs());
+        }
+        self.written += 1;
+        sink(&self.record)
+    }
+
+    pub fn outcome(self) -> RunOutcome {
+        RunOutcome {
+            base_rpm: self.base,
+            records: self.written,
+            stopped: self.stopped,
+            notes: self.notes,
+        }
+    }
+}
+
+/// Puts motor `f.motor` in its new state at step `k` and, under the
+/// controller, spreads the work over the motors still working (as PX4
+/// does on a motor failure). Returns what happened, in words.
+fn apply_failure(
+    sc: &Scenario,
+    f: &FailureEvent,
+    k: u64,
+    sim: &mut Simulator,
+    controller: Option<&mut Controller>,
+) -> Result<String, ModelError> {
+    let mut v = sim.vehicle().clone();
+    v.motors[f.motor].state = f.state;
+    sim.set_vehicle(v.clone())?;
+    let what = match f.state {
+        MotorState::Working => "works again".to_owned(),
+        MotorState::Failed => "failed".to_owned(),
+        MotorState::Stuck { rpm } => format!("stuck at {rpm} rpm"),
+    };
+    let mut note = format!(
+        "t = {:.3} s: motor {} {what}",
+        k as f64 * sc.run.dt_s,
+        f.motor + 1
+    );
+    if let Some(c) = controller {
+        match c.reallocate(&v, &sc.environment) {
+            Ok(()) => note.push_str("; the controller now allocates over the working motors"),
+            Err(e) => note.push_str(&format!(
+                "; the controller cannot hold the attitude without it ({e}) and keeps its old allocation"
+            )),
+        }
+    }
+    Ok(note)
 }

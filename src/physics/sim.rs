@@ -2,8 +2,9 @@
 
 use glam::DVec3;
 
-use crate::physics::dynamics::{Held, Model, MotorOutput, State, Wrench};
+use crate::physics::dynamics::{Deriv, Held, Model, MotorOutput, State, Wrench};
 use crate::physics::error::ModelError;
+use crate::physics::kernel::{self, KDeriv, KState};
 use crate::physics::vehicle::{Environment, Vehicle};
 
 /// Divergence limits: a run whose state passes one of these stops with a message.
@@ -40,14 +41,14 @@ pub struct StepRecord {
 pub struct Simulator {
     vehicle: Vehicle,
     env: Environment,
-    model: Model,
+    pub(crate) model: Model,
     dt_s: f64,
     step_index: u64,
-    state: State,
+    pub(crate) state: State,
     /// Actual motor speeds, rpm (they lag the command when a motor time constant is set).
     motor_rpm: Vec<f64>,
-    held: Held,
-    outputs: Vec<MotorOutput>,
+    pub(crate) held: Held,
+    pub(crate) outputs: Vec<MotorOutput>,
 }
 
 impl Simulator {
@@ -160,7 +161,7 @@ impl Simulator {
         &self.motor_rpm
     }
 
-    fn hold(&mut self, inputs: &Inputs) {
+    pub(crate) fn hold(&mut self, inputs: &Inputs) {
         let n = self.motor_rpm.len();
         if inputs.rpm.len() < n {
             // Missing commands mean a stopped motor.
@@ -206,33 +207,27 @@ impl Simulator {
         self.hold(inputs);
         let dt = self.dt_s;
         let s0 = self.state;
+        let ks0 = KState::from(s0);
+        let stage = |d: &Deriv, k: f64| State::from(kernel::advanced(&ks0, &KDeriv::from(*d), k));
         let k1 = self
             .model
             .derivative_first(&s0, &mut self.held, &mut self.outputs);
         let k2 = self
             .model
-            .derivative_quiet(&s0.advanced(&k1, 0.5 * dt), &self.held);
+            .derivative_quiet(&stage(&k1, 0.5 * dt), &self.held);
         let k3 = self
             .model
-            .derivative_quiet(&s0.advanced(&k2, 0.5 * dt), &self.held);
-        let k4 = self
-            .model
-            .derivative_quiet(&s0.advanced(&k3, dt), &self.held);
-        let sixth = dt / 6.0;
-        let mut s = State {
-            position_nav_m: s0.position_nav_m
-                + (k1.d_position + 2.0 * k2.d_position + 2.0 * k3.d_position + k4.d_position)
-                    * sixth,
-            velocity_nav_m_s: s0.velocity_nav_m_s
-                + (k1.d_velocity + 2.0 * k2.d_velocity + 2.0 * k3.d_velocity + k4.d_velocity)
-                    * sixth,
-            nav_from_body: s0.nav_from_body
-                + (k1.d_attitude + k2.d_attitude * 2.0 + k3.d_attitude * 2.0 + k4.d_attitude)
-                    * sixth,
-            rate_body_rad_s: s0.rate_body_rad_s
-                + (k1.d_rate + 2.0 * k2.d_rate + 2.0 * k3.d_rate + k4.d_rate) * sixth,
-        };
-        s.nav_from_body = s.nav_from_body.normalize();
+            .derivative_quiet(&stage(&k2, 0.5 * dt), &self.held);
+        let k4 = self.model.derivative_quiet(&stage(&k3, dt), &self.held);
+        let k = [k1, k2, k3, k4].map(KDeriv::from);
+        let s = State::from(kernel::rk4_sum(&ks0, &k, dt / 6.0));
+        self.finish_step(s, inputs)
+    }
+
+    /// Ends a step at the new state `s` (from [`Self::step`], or a lane of
+    /// the batched simulator): the motor lag, the step count, the checks.
+    pub(crate) fn finish_step(&mut self, s: State, inputs: &Inputs) -> Result<(), ModelError> {
+        let dt = self.dt_s;
         // First-order motor lag, exact for a command held over the step.
         let tau = self.vehicle.options.motor_time_constant_s;
         if tau > 0.0 {

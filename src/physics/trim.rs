@@ -162,10 +162,23 @@ fn level_trim(vehicle: &Vehicle, env: &Environment) -> Result<Trim, ModelError> 
             m.state.speed_rpm(share)
         })
         .collect();
+    if let Some(i) = (0..n).find(|&i| working[i] && !rpm[i].is_finite()) {
+        return Err(ModelError::NoTrim(format!(
+            "{lost}motor {}'s propeller makes no thrust at rest (CT <= 0 at every speed): \
+             no speed holds the weight",
+            i + 1
+        )));
+    }
     let mut thrust = vec![0.0; n];
     for _ in 0..50 {
         // Columns of failed and stuck motors are zero here: their commands move nothing.
         let a = crate::physics::effectiveness::matrix(vehicle, &rpm);
+        if !a.iter().all(|x| x.is_finite()) {
+            // nalgebra's SVD never ends on a matrix that is not finite.
+            return Err(ModelError::NoTrim(format!(
+                "{lost}the motors' effect is not finite at speeds {rpm:?} rpm"
+            )));
+        }
         let mut rhs = target.clone();
         for (i, m) in vehicle.motors.iter().enumerate() {
             if !working[i] && held_thrust_n[i] > 0.0 {

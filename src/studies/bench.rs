@@ -50,6 +50,62 @@ pub fn steps_per_second(min_steps: u64, clock_s: &dyn Fn() -> f64) -> f64 {
     }
 }
 
+/// Vehicle-steps per second of the batched simulator
+/// ([`crate::physics::BatchSimulator`]) on one thread: `vehicles` Table 1
+/// V-tails (APC table, dt = 1 ms), each with its own rear tilt (0 to 10 deg,
+/// each trimmed), at least `min_steps` vehicle-steps and 1 s by `clock_s`.
+/// Flights restart from trim every 2 s, as in [`steps_per_second`].
+pub fn batch_steps_per_second(vehicles: usize, min_steps: u64, clock_s: &dyn Fn() -> f64) -> f64 {
+    let env = Environment::default();
+    let prop = crate::formats::propeller_csv::apc_9x45mr();
+    let mut sims = Vec::new();
+    let mut inputs = Vec::new();
+    for i in 0..vehicles.max(1) {
+        let mut vehicle = Preset::VTail.vehicle(&prop);
+        let tilt = (10.0 * i as f64 / vehicles.max(2) as f64).to_radians();
+        vehicle.motors[1].tilt_x_rad += tilt;
+        vehicle.motors[3].tilt_x_rad -= tilt;
+        let Ok(t) = trim(&vehicle, &env) else {
+            return f64::NAN;
+        };
+        let Ok(sim) = Simulator::new(vehicle, env, 0.001) else {
+            return f64::NAN;
+        };
+        sims.push(sim);
+        inputs.push(Inputs {
+            rpm: t.rpm,
+            ..Default::default()
+        });
+    }
+    let n = sims.len() as u64;
+    let mut batch = crate::physics::BatchSimulator::new(sims);
+    let mut fly = |steps: u64| {
+        let mut done = 0;
+        while done < steps {
+            for (i, ins) in inputs.iter().enumerate() {
+                batch.sim_mut(i).reset(State::default(), &ins.rpm);
+            }
+            let k = (steps - done).min(2000);
+            for _ in 0..k {
+                batch.step(&inputs, &[]);
+            }
+            done += k;
+        }
+    };
+    fly((min_steps.min(200_000) / 4 / n).max(1));
+    let start = clock_s();
+    let mut steps = 0;
+    loop {
+        let batch_steps = (min_steps / 4 / n).max(2000);
+        fly(batch_steps);
+        steps += batch_steps * n;
+        let elapsed = clock_s() - start;
+        if steps >= min_steps && elapsed >= 1.0 {
+            return steps as f64 / elapsed;
+        }
+    }
+}
+
 /// The outcome of a long run from trim, uncontrolled or under the controller.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct LongRun {

@@ -220,21 +220,54 @@ pub fn header_comment(sc: &Scenario, preset: VehiclePreset) -> String {
 
 /// Peak absolute body rate about `axis` in `[t0, t0 + window]`, rad/s.
 pub fn peak_rate(records: &[StepRecord], axis: Axis, t0_s: f64, window_s: f64) -> f64 {
-    records
-        .iter()
-        .filter(|r| r.t_s >= t0_s - 1e-9 && r.t_s <= t0_s + window_s + 1e-9)
-        .map(|r| axis.of(r.state.rate_body_rad_s).abs())
-        .fold(0.0, f64::max)
+    let mut peak = PeakRate::new(axis, t0_s, window_s);
+    for r in records {
+        peak.push(r);
+    }
+    peak.peak_rad_s
+}
+
+/// [`peak_rate`] kept as the records come (a batch of runs keeps no records).
+#[derive(Clone, Copy, Debug)]
+pub struct PeakRate {
+    axis: Axis,
+    t0_s: f64,
+    window_s: f64,
+    /// The peak so far, rad/s.
+    pub peak_rad_s: f64,
+}
+
+impl PeakRate {
+    pub fn new(axis: Axis, t0_s: f64, window_s: f64) -> Self {
+        Self {
+            axis,
+            t0_s,
+            window_s,
+            peak_rad_s: 0.0,
+        }
+    }
+
+    /// [`manoeuvre_peak_rate`]'s window and axis.
+    pub fn of_manoeuvre(experiment: Experiment) -> Self {
+        Self::new(experiment.axis(), experiment.input_start_s(), PEAK_WINDOW_S)
+    }
+
+    pub fn push(&mut self, r: &StepRecord) {
+        if r.t_s >= self.t0_s - 1e-9 && r.t_s <= self.t0_s + self.window_s + 1e-9 {
+            self.peak_rad_s = self
+                .peak_rad_s
+                .max(self.axis.of(r.state.rate_body_rad_s).abs());
+        }
+    }
 }
 
 /// The manoeuvre's peak rate about its own axis after its input.
 pub fn manoeuvre_peak_rate(experiment: Experiment, records: &[StepRecord]) -> f64 {
-    peak_rate(
-        records,
-        experiment.axis(),
-        experiment.input_start_s(),
-        PEAK_WINDOW_S,
-    )
+    let mut peak = PeakRate::of_manoeuvre(experiment);
+    for r in records {
+        peak.push(r);
+    }
+    peak.peak_rad_s
 }
 
 /// Runs one experiment and returns every step's record.

@@ -8,6 +8,9 @@
 use rayon::prelude::*;
 
 use crate::physics::effectiveness::{authority, static_power_w};
+use crate::physics::error::ModelError;
+use crate::physics::run::{RunOutcome, Scenario};
+use crate::physics::sim::StepRecord;
 use crate::physics::vehicle::Vehicle;
 use crate::physics::Axis;
 
@@ -27,6 +30,42 @@ pub fn map_indexed<T: Send>(
         Ok(pool) => pool.install(run),
         Err(_) => (0..n).map(&f).collect(),
     }
+}
+
+/// Runs flown side by side per thread by [`fly_indexed`]: enough to fill
+/// the batched simulator's lanes several times over, few enough that a
+/// sweep of a few dozen runs still spreads over the cores.
+pub const FLY_BATCH: usize = 16;
+
+/// Flies scenario `make(i)` for every `i` in `0..n`, [`FLY_BATCH`] at a time
+/// side by side ([`Scenario::run_batch`]) on `threads` threads (0: all
+/// cores), handing run `i`'s records (every step, no motor outputs) to its
+/// own accumulator `init(i)` through `push`. Returns each run's accumulator
+/// and outcome in order: the same, bit for bit, as flying each alone with
+/// [`Scenario::run`], whatever `threads`.
+pub fn fly_indexed<T: Send>(
+    n: usize,
+    threads: usize,
+    make: impl Fn(usize) -> Scenario + Sync + Send,
+    init: impl Fn(usize) -> T + Sync + Send,
+    push: impl Fn(&mut T, &StepRecord) + Sync + Send,
+) -> Vec<Result<(T, RunOutcome), ModelError>> {
+    let chunks = n.div_ceil(FLY_BATCH);
+    let per_chunk = map_indexed(chunks, threads, |c| {
+        let range = c * FLY_BATCH..((c + 1) * FLY_BATCH).min(n);
+        let scenarios: Vec<Scenario> = range.clone().map(&make).collect();
+        let mut acc: Vec<T> = range.map(&init).collect();
+        let outcomes = Scenario::run_batch(&scenarios, 1, false, |i, r| {
+            push(&mut acc[i], r);
+            Ok::<(), ModelError>(())
+        });
+        outcomes
+            .into_iter()
+            .zip(acc)
+            .map(|(o, a)| o.map(|o| (a, o)))
+            .collect::<Vec<_>>()
+    });
+    per_chunk.into_iter().flatten().collect()
 }
 
 /// One point of a tilt sweep.
@@ -75,7 +114,7 @@ pub fn tilt_sweep(
     tilts_deg: &[f64],
     max_rpm: f64,
     threads: usize,
-) -> Vec<Result<SweepPoint, crate::physics::ModelError>> {
+) -> Vec<Result<SweepPoint, ModelError>> {
     let prop = crate::formats::propeller_csv::apc_9x45mr();
     let env = crate::physics::Environment::default();
     map_indexed(tilts_deg.len(), threads, |k| {

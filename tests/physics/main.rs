@@ -6,6 +6,7 @@ mod common;
 
 mod acai;
 mod angular_momentum;
+mod batch;
 mod controller;
 mod effectiveness;
 mod failures;

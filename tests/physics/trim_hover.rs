@@ -101,6 +101,19 @@ fn no_trim_is_reported_when_the_axes_cannot_cancel_a_side_force() {
 }
 
 #[test]
+fn propellers_without_thrust_have_no_trim_and_say_so_at_once() {
+    // CT = 0 gives no hover speed; the solver used to spin forever on the
+    // infinite speeds (nalgebra's SVD of a matrix that is not finite).
+    let v = Preset::Normal.vehicle(&flywheel_prop());
+    match trim(&v, &Environment::default()) {
+        Err(ModelError::NoTrim(msg)) => {
+            assert!(msg.contains("motor 1's propeller makes no thrust"), "{msg}")
+        }
+        other => panic!("expected NoTrim, got {other:?}"),
+    }
+}
+
+#[test]
 fn single_motor_off_centre_has_no_trim() {
     let mut v = Preset::Normal.vehicle(&tiltlab::formats::propeller_csv::apc_9x45mr());
     v.motors.truncate(1);

@@ -1,0 +1,195 @@
+//! The integrator's arithmetic, written once for one vehicle (`f64`) and for
+//! several side by side ([`Lanes`](crate::physics::lanes::Lanes), the batched
+//! simulator): the body airspeed, the motors' fused map
+//! ([`crate::physics::fused`]), the rigid body (MODEL.md, "Rigid body":
+//! eqs. 5, 6, 20-22 and 27, body drag and disturbances), the RK4 stage
+//! update and the RK4 sum. [`crate::physics::sim::Simulator`] and
+//! [`crate::physics::batch::BatchSimulator`] both step through these
+//! functions, so a lane of a batch gives the one-vehicle simulator's bits.
+
+use crate::physics::lanes::{Lane, M3, Q4, V3};
+
+/// One motor's part of the fused map: its wrench is affine in its clamped J
+/// (see [`crate::physics::fused`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MotorMap<T> {
+    /// Unit thrust direction d (body).
+    pub dir_body: V3<T>,
+    /// r x d (body), m.
+    pub r_cross_d: V3<T>,
+    /// 1 / (n D), or 0 at standstill.
+    pub inv_n_d: T,
+    /// The piece the map holds on: J from `j_lo` to `j_hi`, linear in
+    /// `x = clamp(J, j_floor, j_ceil)`.
+    pub j_lo: T,
+    pub j_hi: T,
+    pub j_floor: T,
+    pub j_ceil: T,
+    /// The force per unit x, N.
+    pub force_per_j_n: V3<T>,
+    /// The moment per unit x, N m.
+    pub moment_per_j_n_m: V3<T>,
+}
+
+/// The fused map's constant part.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MotorSum<T> {
+    /// The motors' wrench at x = 0 on every motor and w = 0, body.
+    pub force0_body_n: V3<T>,
+    pub moment0_body_n_m: V3<T>,
+    /// The rotors' total angular momentum, body, kg m^2/s.
+    pub momentum_body: V3<T>,
+}
+
+/// The body's constants (one vehicle's [`crate::physics::dynamics::Model`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Body<T> {
+    pub inv_mass_per_kg: T,
+    pub inertia_kg_m2: V3<T>,
+    pub inv_inertia: V3<T>,
+    pub gravity_m_s2: T,
+    pub wind_nav_m_s: V3<T>,
+    pub drag_linear: T,
+    pub drag_quadratic: T,
+}
+
+/// The state ([`crate::physics::dynamics::State`]) in lanes.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct KState<T> {
+    pub position_nav_m: V3<T>,
+    pub velocity_nav_m_s: V3<T>,
+    pub nav_from_body: Q4<T>,
+    pub rate_body_rad_s: V3<T>,
+}
+
+/// The state's time derivative in lanes.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct KDeriv<T> {
+    pub d_position: V3<T>,
+    pub d_velocity: V3<T>,
+    pub d_attitude: Q4<T>,
+    pub d_rate: V3<T>,
+}
+
+/// The attitude matrix `body_from_nav` of a state and its body airspeed, m/s.
+#[inline(always)]
+pub(crate) fn body_air<T: Lane>(s: &KState<T>, wind_nav_m_s: V3<T>) -> (M3<T>, V3<T>) {
+    let body_from_nav = M3::from_quat(s.nav_from_body).transpose();
+    let air = body_from_nav.mul_vec(s.velocity_nav_m_s - wind_nav_m_s);
+    (body_from_nav, air)
+}
+
+/// The motors' wrench `(force, moment)`, body, by the fused map, and
+/// whether every motor's J is on its piece there (where not, the wrench is
+/// not the model's and the caller takes the per-motor terms).
+#[inline(always)]
+pub(crate) fn fused_wrench<T: Lane>(
+    sum: &MotorSum<T>,
+    motors: &[MotorMap<T>],
+    air_body_m_s: V3<T>,
+    rate_body_rad_s: V3<T>,
+) -> (V3<T>, V3<T>, T::Mask) {
+    let mut force = sum.force0_body_n;
+    let mut moment = sum.moment0_body_n_m;
+    let mut inside = T::all();
+    for f in motors {
+        // V = (v_b + w x r - wind_b) . d (eq. 12, corrected); J = V / (n D) (eq. 7).
+        let v_axial = air_body_m_s.dot(f.dir_body) + rate_body_rad_s.dot(f.r_cross_d);
+        let j = v_axial * f.inv_n_d;
+        inside = T::and(inside, j.within(f.j_lo, f.j_hi));
+        let x = j.clamp_between(f.j_floor, f.j_ceil);
+        force = force + f.force_per_j_n.scale(x);
+        moment = moment + f.moment_per_j_n_m.scale(x);
+    }
+    // -w x h summed over the rotors (eqs. 24-26, corrected).
+    moment = moment - rate_body_rad_s.cross(sum.momentum_body);
+    (force, moment, inside)
+}
+
+/// The derivative of a state given its attitude matrix, body airspeed and
+/// the body's whole wrench less body drag (motors and disturbances): body
+/// drag added, then eqs. 5, 6, 20-22 and 27. Returns the derivative and the
+/// body's whole force (drag included), N.
+#[inline(always)]
+pub(crate) fn rigid_body<T: Lane>(
+    s: &KState<T>,
+    body: &Body<T>,
+    body_from_nav: &M3<T>,
+    air_body: V3<T>,
+    force_body_n: V3<T>,
+    moment_body_n_m: V3<T>,
+) -> (KDeriv<T>, V3<T>) {
+    let q = s.nav_from_body;
+    let w = s.rate_body_rad_s;
+    let mut force = force_body_n;
+    let has_drag = T::or(body.drag_linear.nonzero(), body.drag_quadratic.nonzero());
+    if T::any(has_drag) {
+        // Body drag acts at the centre of gravity: a force, no moment.
+        let k = body.drag_linear + body.drag_quadratic * air_body.length();
+        let dragged = force - air_body.scale(k);
+        force = V3::new(
+            T::select(has_drag, dragged.x, force.x),
+            T::select(has_drag, dragged.y, force.y),
+            T::select(has_drag, dragged.z, force.z),
+        );
+    }
+    let zero = T::splat(0.0);
+    let accel_nav = body_from_nav
+        .transpose()
+        .mul_vec(force.scale(body.inv_mass_per_kg))
+        + V3::new(zero, zero, body.gravity_m_s2);
+    let iw = body.inertia_kg_m2.times(w);
+    let d_rate = (moment_body_n_m - w.cross(iw)).times(body.inv_inertia);
+    let deriv = KDeriv {
+        d_position: s.velocity_nav_m_s,
+        d_velocity: accel_nav,
+        d_attitude: half_product_with_rate(q, w),
+        d_rate,
+    };
+    (deriv, force)
+}
+
+/// `0.5 q (0, w)`, the attitude rate (MODEL.md, "Rigid body"): glam's
+/// quaternion product written out with the zero scalar part of `(0, w)`
+/// dropped (its products are exact zeros, so the sums are the same).
+#[inline(always)]
+fn half_product_with_rate<T: Lane>(q: Q4<T>, w: V3<T>) -> Q4<T> {
+    let (x0, y0, z0, w0) = (q.x, q.y, q.z, q.w);
+    let (x1, y1, z1) = (w.x, w.y, w.z);
+    Q4 {
+        x: w0 * x1 + y0 * z1 - z0 * y1,
+        y: w0 * y1 - x0 * z1 + z0 * x1,
+        z: w0 * z1 + x0 * y1 - y0 * x1,
+        w: -(x0 * x1) - y0 * y1 - z0 * z1,
+    }
+    .scale(T::splat(0.5))
+}
+
+/// `s + k d`, an RK4 stage's state.
+#[inline(always)]
+pub(crate) fn advanced<T: Lane>(s: &KState<T>, d: &KDeriv<T>, k: T) -> KState<T> {
+    KState {
+        position_nav_m: s.position_nav_m + d.d_position.scale(k),
+        velocity_nav_m_s: s.velocity_nav_m_s + d.d_velocity.scale(k),
+        nav_from_body: s.nav_from_body + d.d_attitude.scale(k),
+        rate_body_rad_s: s.rate_body_rad_s + d.d_rate.scale(k),
+    }
+}
+
+/// The RK4 step `s0 + (k1 + 2 k2 + 2 k3 + k4) dt / 6` (`sixth` = dt / 6),
+/// the attitude quaternion renormalised.
+#[inline(always)]
+pub(crate) fn rk4_sum<T: Lane>(s0: &KState<T>, k: &[KDeriv<T>; 4], sixth: T) -> KState<T> {
+    let two = T::splat(2.0);
+    let v = |f: fn(&KDeriv<T>) -> V3<T>| {
+        (f(&k[0]) + f(&k[1]).scale(two) + f(&k[2]).scale(two) + f(&k[3])).scale(sixth)
+    };
+    let q = (k[0].d_attitude + k[1].d_attitude.scale(two) + k[2].d_attitude.scale(two))
+        + k[3].d_attitude;
+    KState {
+        position_nav_m: s0.position_nav_m + v(|d| d.d_position),
+        velocity_nav_m_s: s0.velocity_nav_m_s + v(|d| d.d_velocity),
+        nav_from_body: (s0.nav_from_body + q.scale(sixth)).normalize(),
+        rate_body_rad_s: s0.rate_body_rad_s + v(|d| d.d_rate),
+    }
+}

@@ -1,0 +1,440 @@
+//! Numbers that are one f64 or several vehicles' f64 side by side, and the
+//! 3-vectors, quaternions and matrices the integrator needs, written once
+//! for both ([`crate::physics::kernel`] is generic over [`Lane`]).
+//!
+//! Every operation is the one glam does, in glam's order (`dot` is
+//! `(x x' + y y') + z z'`, a matrix times a vector sums its columns left to
+//! right, and so on), and none is fused (no `mul_add`): an f64 through these
+//! types gives the same bits as through glam, and each lane of a [`Lanes`]
+//! the same bits as that lane alone, on every machine.
+
+use std::ops::{Add, Mul, Neg, Sub};
+
+use glam::{DQuat, DVec3};
+
+/// One number per vehicle: `f64` (one vehicle) or [`Lanes`] (several).
+pub(crate) trait Lane:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
+    /// A yes or no per vehicle.
+    type Mask: Copy;
+    fn splat(x: f64) -> Self;
+    fn sqrt(self) -> Self;
+    fn div(self, rhs: Self) -> Self;
+    /// `lo <= self <= hi` (false where any is NaN).
+    fn within(self, lo: Self, hi: Self) -> Self::Mask;
+    /// Yes for every vehicle.
+    fn all() -> Self::Mask;
+    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    fn any(m: Self::Mask) -> bool;
+    /// `a` where `m`, else `b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// `clamp(self, floor, ceil)` by comparisons, as
+    /// [`crate::physics::propeller::clamp_j`] (a zero keeps its sign).
+    fn clamp_between(self, floor: Self, ceil: Self) -> Self;
+    /// Each vehicle's `x != 0`.
+    fn nonzero(self) -> Self::Mask;
+}
+
+impl Lane for f64 {
+    type Mask = bool;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn div(self, rhs: Self) -> Self {
+        self / rhs
+    }
+    #[inline(always)]
+    fn within(self, lo: Self, hi: Self) -> bool {
+        self >= lo && self <= hi
+    }
+    #[inline(always)]
+    fn all() -> bool {
+        true
+    }
+    #[inline(always)]
+    fn and(a: bool, b: bool) -> bool {
+        a & b
+    }
+    #[inline(always)]
+    fn or(a: bool, b: bool) -> bool {
+        a | b
+    }
+    #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
+    fn select(m: bool, a: Self, b: Self) -> Self {
+        if m {
+            a
+        } else {
+            b
+        }
+    }
+    #[inline(always)]
+    fn clamp_between(self, floor: Self, ceil: Self) -> Self {
+        crate::physics::propeller::clamp_j(self, floor, ceil)
+    }
+    #[inline(always)]
+    fn nonzero(self) -> bool {
+        self != 0.0
+    }
+}
+
+/// `L` vehicles' numbers side by side; every operation is lane by lane
+/// (the compiler turns the loops into SIMD instructions).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Lanes<const L: usize>(pub [f64; L]);
+
+impl<const L: usize> Lanes<L> {
+    #[inline(always)]
+    fn map2(self, rhs: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        let mut out = self.0;
+        for (o, r) in out.iter_mut().zip(rhs.0) {
+            *o = f(*o, r);
+        }
+        Self(out)
+    }
+}
+
+impl<const L: usize> Add for Lanes<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, rhs: Self) -> Self {
+        self.map2(rhs, |a, b| a + b)
+    }
+}
+
+impl<const L: usize> Sub for Lanes<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, rhs: Self) -> Self {
+        self.map2(rhs, |a, b| a - b)
+    }
+}
+
+impl<const L: usize> Mul for Lanes<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, rhs: Self) -> Self {
+        self.map2(rhs, |a, b| a * b)
+    }
+}
+
+impl<const L: usize> Neg for Lanes<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        let mut out = self.0;
+        for o in &mut out {
+            *o = -*o;
+        }
+        Self(out)
+    }
+}
+
+impl<const L: usize> Lane for Lanes<L> {
+    type Mask = [bool; L];
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Self([x; L])
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let mut out = self.0;
+        for o in &mut out {
+            *o = o.sqrt();
+        }
+        Self(out)
+    }
+    #[inline(always)]
+    fn div(self, rhs: Self) -> Self {
+        self.map2(rhs, |a, b| a / b)
+    }
+    #[inline(always)]
+    fn within(self, lo: Self, hi: Self) -> [bool; L] {
+        let mut m = [false; L];
+        for (i, m) in m.iter_mut().enumerate() {
+            *m = (self.0[i] >= lo.0[i]) & (self.0[i] <= hi.0[i]);
+        }
+        m
+    }
+    #[inline(always)]
+    fn all() -> [bool; L] {
+        [true; L]
+    }
+    #[inline(always)]
+    fn and(a: [bool; L], b: [bool; L]) -> [bool; L] {
+        let mut m = a;
+        for (m, b) in m.iter_mut().zip(b) {
+            *m &= b;
+        }
+        m
+    }
+    #[inline(always)]
+    fn or(a: [bool; L], b: [bool; L]) -> [bool; L] {
+        let mut m = a;
+        for (m, b) in m.iter_mut().zip(b) {
+            *m |= b;
+        }
+        m
+    }
+    #[inline(always)]
+    fn any(m: [bool; L]) -> bool {
+        m.iter().any(|b| *b)
+    }
+    #[inline(always)]
+    fn select(m: [bool; L], a: Self, b: Self) -> Self {
+        let mut out = b.0;
+        for (i, o) in out.iter_mut().enumerate() {
+            if m[i] {
+                *o = a.0[i];
+            }
+        }
+        Self(out)
+    }
+    #[inline(always)]
+    fn clamp_between(self, floor: Self, ceil: Self) -> Self {
+        let mut out = self.0;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = crate::physics::propeller::clamp_j(*o, floor.0[i], ceil.0[i]);
+        }
+        Self(out)
+    }
+    #[inline(always)]
+    fn nonzero(self) -> [bool; L] {
+        let mut m = [false; L];
+        for (m, x) in m.iter_mut().zip(self.0) {
+            *m = x != 0.0;
+        }
+        m
+    }
+}
+
+/// A 3-vector of lanes (glam's `DVec3` when `T` is `f64`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct V3<T> {
+    pub x: T,
+    pub y: T,
+    pub z: T,
+}
+
+impl<T: Lane> V3<T> {
+    #[inline(always)]
+    pub fn new(x: T, y: T, z: T) -> Self {
+        Self { x, y, z }
+    }
+    #[inline(always)]
+    pub fn splat(v: DVec3) -> Self {
+        Self::new(T::splat(v.x), T::splat(v.y), T::splat(v.z))
+    }
+    #[inline(always)]
+    pub fn dot(self, r: Self) -> T {
+        (self.x * r.x) + (self.y * r.y) + (self.z * r.z)
+    }
+    #[inline(always)]
+    pub fn cross(self, r: Self) -> Self {
+        Self::new(
+            self.y * r.z - r.y * self.z,
+            self.z * r.x - r.z * self.x,
+            self.x * r.y - r.x * self.y,
+        )
+    }
+    #[inline(always)]
+    pub fn scale(self, k: T) -> Self {
+        Self::new(self.x * k, self.y * k, self.z * k)
+    }
+    /// Lane-wise product (glam's `DVec3 * DVec3`).
+    #[inline(always)]
+    pub fn times(self, r: Self) -> Self {
+        Self::new(self.x * r.x, self.y * r.y, self.z * r.z)
+    }
+    #[inline(always)]
+    pub fn length(self) -> T {
+        self.dot(self).sqrt()
+    }
+}
+
+impl<T: Lane> Add for V3<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, r: Self) -> Self {
+        Self::new(self.x + r.x, self.y + r.y, self.z + r.z)
+    }
+}
+
+impl<T: Lane> Sub for V3<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, r: Self) -> Self {
+        Self::new(self.x - r.x, self.y - r.y, self.z - r.z)
+    }
+}
+
+impl From<DVec3> for V3<f64> {
+    #[inline(always)]
+    fn from(v: DVec3) -> Self {
+        Self::new(v.x, v.y, v.z)
+    }
+}
+
+impl From<V3<f64>> for DVec3 {
+    #[inline(always)]
+    fn from(v: V3<f64>) -> Self {
+        DVec3::new(v.x, v.y, v.z)
+    }
+}
+
+/// A quaternion of lanes as its four components (glam's `DQuat` for `f64`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Q4<T> {
+    pub x: T,
+    pub y: T,
+    pub z: T,
+    pub w: T,
+}
+
+impl<T: Lane> Q4<T> {
+    #[inline(always)]
+    pub fn scale(self, k: T) -> Self {
+        Self {
+            x: self.x * k,
+            y: self.y * k,
+            z: self.z * k,
+            w: self.w * k,
+        }
+    }
+    /// glam's `DQuat::normalize`: `q * (1 / sqrt(q . q))`.
+    #[inline(always)]
+    pub fn normalize(self) -> Self {
+        let dot = (self.x * self.x) + (self.y * self.y) + (self.z * self.z) + (self.w * self.w);
+        self.scale(T::splat(1.0).div(dot.sqrt()))
+    }
+}
+
+impl<T: Lane> Add for Q4<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, r: Self) -> Self {
+        Self {
+            x: self.x + r.x,
+            y: self.y + r.y,
+            z: self.z + r.z,
+            w: self.w + r.w,
+        }
+    }
+}
+
+impl From<DQuat> for Q4<f64> {
+    #[inline(always)]
+    fn from(q: DQuat) -> Self {
+        Self {
+            x: q.x,
+            y: q.y,
+            z: q.z,
+            w: q.w,
+        }
+    }
+}
+
+impl From<Q4<f64>> for DQuat {
+    #[inline(always)]
+    fn from(q: Q4<f64>) -> Self {
+        DQuat::from_xyzw(q.x, q.y, q.z, q.w)
+    }
+}
+
+/// A 3x3 matrix by columns (glam's `DMat3`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct M3<T> {
+    pub x_axis: V3<T>,
+    pub y_axis: V3<T>,
+    pub z_axis: V3<T>,
+}
+
+impl<T: Lane> M3<T> {
+    /// glam's `DMat3::from_quat` (the rotation of a unit quaternion).
+    #[inline(always)]
+    pub fn from_quat(q: Q4<T>) -> Self {
+        let one = T::splat(1.0);
+        let x2 = q.x + q.x;
+        let y2 = q.y + q.y;
+        let z2 = q.z + q.z;
+        let xx = q.x * x2;
+        let xy = q.x * y2;
+        let xz = q.x * z2;
+        let yy = q.y * y2;
+        let yz = q.y * z2;
+        let zz = q.z * z2;
+        let wx = q.w * x2;
+        let wy = q.w * y2;
+        let wz = q.w * z2;
+        Self {
+            x_axis: V3::new(one - (yy + zz), xy + wz, xz - wy),
+            y_axis: V3::new(xy - wz, one - (xx + zz), yz + wx),
+            z_axis: V3::new(xz + wy, yz - wx, one - (xx + yy)),
+        }
+    }
+    #[inline(always)]
+    pub fn transpose(&self) -> Self {
+        Self {
+            x_axis: V3::new(self.x_axis.x, self.y_axis.x, self.z_axis.x),
+            y_axis: V3::new(self.x_axis.y, self.y_axis.y, self.z_axis.y),
+            z_axis: V3::new(self.x_axis.z, self.y_axis.z, self.z_axis.z),
+        }
+    }
+    /// glam's `DMat3 * DVec3`: the columns weighted and summed left to right.
+    #[inline(always)]
+    pub fn mul_vec(&self, v: V3<T>) -> V3<T> {
+        let mut res = self.x_axis.scale(v.x);
+        res = res + self.y_axis.scale(v.y);
+        res + self.z_axis.scale(v.z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DMat3;
+
+    #[test]
+    fn f64_lanes_give_glams_bits_and_each_lane_its_own() {
+        let q = DQuat::from_xyzw(0.3, -0.5, 0.2, 0.9) * 1.000_000_3;
+        let a = DVec3::new(1.5, -2.25e-3, 7.0e2);
+        let b = DVec3::new(-0.1, 3.3, 1.0 / 3.0);
+        let m = DMat3::from_quat(q);
+        let mine = M3::<f64>::from_quat(q.into());
+        assert_eq!(DVec3::from(mine.mul_vec(a.into())), m * a);
+        assert_eq!(
+            DVec3::from(mine.transpose().mul_vec(b.into())),
+            m.transpose() * b
+        );
+        assert_eq!(DVec3::from(V3::from(a).cross(b.into())), a.cross(b));
+        assert_eq!(V3::from(a).dot(b.into()), a.dot(b));
+        assert_eq!(V3::from(a).length(), a.length());
+        assert_eq!(DQuat::from(Q4::from(q).normalize()), q.normalize());
+        // Four lanes: each equals the same work on its own number.
+        let xs = Lanes([0.1, -3.0, 1e300, f64::NAN]);
+        let ys = Lanes([7.0, 0.0, -1e-300, 2.0]);
+        let prod = (xs * ys + xs - ys).div(ys);
+        for i in 0..4 {
+            let want = (xs.0[i] * ys.0[i] + xs.0[i] - ys.0[i]) / ys.0[i];
+            assert_eq!(prod.0[i].to_bits(), want.to_bits(), "lane {i}");
+        }
+        assert_eq!(
+            xs.within(Lanes([0.0; 4]), Lanes([10.0; 4])),
+            [true, false, false, false]
+        );
+        let c = Lanes([-0.0, 5.0, -5.0, 0.5]).clamp_between(Lanes([-1.0; 4]), Lanes([1.0; 4]));
+        assert_eq!(c.0[0].to_bits(), (-0.0f64).to_bits());
+        assert_eq!(&c.0[1..], &[1.0, -1.0, 0.5]);
+    }
+}
