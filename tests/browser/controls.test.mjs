@@ -18,11 +18,13 @@ import path from 'node:path';
 import { root, out, BACKEND, EXPECTED_BACKEND, serveDist, launch, openApp, closeAll, sleep } from './harness.mjs';
 
 // Hard bounds: a walk that does not end is a failure, not a hang. The time
-// bound is a hang guard, not a speed target: software rendering draws 4 to 8
+// bound is a hang guard, not a speed target: software rendering draws 3 to 8
 // frames a second here, each press waits for frames, and the walk's time is
-// printed (walk_s) and recorded in the README.
+// printed (walk_s) and recorded in the README. (At 14 minutes it failed a
+// complete walk: 364 presses in 865 s, on a day this VM ran the app at 3
+// frames a second.)
 const MAX_PRESSES = 800;
-const WALK_BUDGET_MS = 14 * 60 * 1000;
+const WALK_BUDGET_MS = 20 * 60 * 1000;
 // TILTLAB_WALK_VERBOSE=1 prints each press.
 const verbose = !!process.env.TILTLAB_WALK_VERBOSE;
 // Controls not pressed on purpose, by role + label; each with its reason.
