@@ -132,10 +132,7 @@ impl FusedMotors {
         );
         if OUTPUTS {
             for (i, f) in self.motors.iter().enumerate() {
-                // The same J as the map's (the same operations).
-                let v_axial = V3::from(air_body_m_s).dot(f.dir_body)
-                    + V3::from(rate_body_rad_s).dot(f.r_cross_d);
-                let j = v_axial * f.inv_n_d;
+                let (v_axial, j) = f.advance_ratio(air_body_m_s.into(), rate_body_rad_s.into());
                 if let (Some(out), Some(m), Some(h)) =
                     (outputs.get_mut(i), model.motors.get(i), held.motors.get(i))
                 {

@@ -31,6 +31,17 @@ pub(crate) struct MotorMap<T> {
     pub moment_per_j_n_m: V3<T>,
 }
 
+impl<T: Lane> MotorMap<T> {
+    /// The motor's axial airspeed V, m/s, and advance ratio J at a body
+    /// airspeed and rates: `V = (v_b + w x r - wind_b) . d` with
+    /// `(w x r) . d = w . (r x d)` (eq. 12, corrected), `J = V / (n D)` (eq. 7).
+    #[inline(always)]
+    pub fn advance_ratio(&self, air_body_m_s: V3<T>, rate_body_rad_s: V3<T>) -> (T, T) {
+        let v_axial = air_body_m_s.dot(self.dir_body) + rate_body_rad_s.dot(self.r_cross_d);
+        (v_axial, v_axial * self.inv_n_d)
+    }
+}
+
 /// The fused map's constant part.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct MotorSum<T> {
@@ -93,9 +104,7 @@ pub(crate) fn fused_wrench<T: Lane>(
     let mut moment = sum.moment0_body_n_m;
     let mut inside = T::all();
     for f in motors {
-        // V = (v_b + w x r - wind_b) . d (eq. 12, corrected); J = V / (n D) (eq. 7).
-        let v_axial = air_body_m_s.dot(f.dir_body) + rate_body_rad_s.dot(f.r_cross_d);
-        let j = v_axial * f.inv_n_d;
+        let (_, j) = f.advance_ratio(air_body_m_s, rate_body_rad_s);
         inside = T::and(inside, j.within(f.j_lo, f.j_hi));
         let x = j.clamp_between(f.j_floor, f.j_ceil);
         force = force + f.force_per_j_n.scale(x);

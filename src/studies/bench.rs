@@ -23,7 +23,7 @@ pub fn steps_per_second(min_steps: u64, clock_s: &dyn Fn() -> f64) -> f64 {
         rpm: t.rpm.clone(),
         ..Default::default()
     };
-    let mut fly = |steps: u64| {
+    let fly = |steps: u64| {
         let mut done = 0;
         while done < steps {
             sim.reset(State::default(), &t.rpm);
@@ -36,18 +36,7 @@ pub fn steps_per_second(min_steps: u64, clock_s: &dyn Fn() -> f64) -> f64 {
             done += n;
         }
     };
-    fly(min_steps.min(200_000) / 4 + 1);
-    let start = clock_s();
-    let mut steps = 0;
-    loop {
-        let batch = (min_steps / 4).max(10_000);
-        fly(batch);
-        steps += batch;
-        let elapsed = clock_s() - start;
-        if steps >= min_steps && elapsed >= 1.0 {
-            return steps as f64 / elapsed;
-        }
-    }
+    per_second(min_steps, 1, clock_s, fly)
 }
 
 /// Vehicle-steps per second of the batched simulator
@@ -79,7 +68,7 @@ pub fn batch_steps_per_second(vehicles: usize, min_steps: u64, clock_s: &dyn Fn(
     }
     let n = sims.len() as u64;
     let mut batch = crate::physics::BatchSimulator::new(sims);
-    let mut fly = |steps: u64| {
+    let fly = |steps: u64| {
         let mut done = 0;
         while done < steps {
             for (i, ins) in inputs.iter().enumerate() {
@@ -92,13 +81,24 @@ pub fn batch_steps_per_second(vehicles: usize, min_steps: u64, clock_s: &dyn Fn(
             done += k;
         }
     };
-    fly((min_steps.min(200_000) / 4 / n).max(1));
+    per_second(min_steps, n, clock_s, fly)
+}
+
+/// Steps per second of `fly(k)`, which advances each of `vehicles` vehicles
+/// `k` steps: a warm-up, then at least `min_steps` vehicle-steps and 1 s by `clock_s`.
+fn per_second(
+    min_steps: u64,
+    vehicles: u64,
+    clock_s: &dyn Fn() -> f64,
+    mut fly: impl FnMut(u64),
+) -> f64 {
+    fly((min_steps.min(200_000) / 4 / vehicles).max(1));
     let start = clock_s();
     let mut steps = 0;
     loop {
-        let batch_steps = (min_steps / 4 / n).max(2000);
-        fly(batch_steps);
-        steps += batch_steps * n;
+        let k = (min_steps / 4 / vehicles).max(2000);
+        fly(k);
+        steps += k * vehicles;
         let elapsed = clock_s() - start;
         if steps >= min_steps && elapsed >= 1.0 {
             return steps as f64 / elapsed;
