@@ -3,7 +3,7 @@
 # rl-tools' C++ quadrotor simulator behind pybind11) steps a batch of
 # quadrotors on ONE thread, in vehicle-steps per second and ns per
 # vehicle-step, for comparison with Tiltlab's batched simulator
-# (src/physics/batch.rs). One "step" is L2F's `vectorN.step` for each vehicle:
+# (crates/physics/src/batch.rs). One "step" is L2F's `vectorN.step` for each vehicle:
 # action mapping to RPM set-points, one RK4 step (4 derivative evaluations,
 # first-order motor model integrated too) at dt = 0.01 s in float32, then the
 # post-integration (quaternion normalisation, clamps, action-history ring

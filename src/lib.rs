@@ -11,7 +11,8 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod formats;
-pub mod physics;
+/// The flight-model core: the `tiltlab-physics` crate (crates/physics).
+pub use tiltlab_physics as physics;
 pub mod studies;
 
 #[cfg(feature = "viewer")]

@@ -3,15 +3,15 @@
 // thrust arrows and the plots, getState() reports time advancing,
 // setConfig() with a new tilt changes the thrust direction reported, bad
 // input is refused by name, and the browser computes what the native build
-// computes. Figures (frame times, first frame, sizes) are printed and written
-// to target/test-images/browser-figures.json.
+// computes. Frame figures are printed (the 300-frame ones come from
+// scripts/frame_bench.mjs).
 // The wgpu backend comes from TILTLAB_BACKEND (webgl2 or webgpu; see harness.mjs).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { root, dist, out, BACKEND, EXPECTED_BACKEND, serveDist, launch } from './harness.mjs';
+import { root, out, BACKEND, EXPECTED_BACKEND, serveDist, launch, measureFrames } from './harness.mjs';
 
 // The native CLI of the same checkout (cargo's target directory may be elsewhere).
 const cargoTarget = process.env.CARGO_TARGET_DIR ? path.resolve(root, process.env.CARGO_TARGET_DIR) : path.join(root, 'target');
@@ -153,36 +153,18 @@ test('the browser computes the native numbers (reference V-tail yaw manoeuvre)',
 // callbacks and the app's own count), update + paint median and p95, over at
 // least 300 frames with the physics running. Printed and written, not
 // asserted against the targets (timings depend on the machine).
-test('frame budget figures are recorded', async () => {
-  // The default vehicle hovering under the controller: the physics runs
-  // the whole time (the manoeuvre before left it paused).
-  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'normal', trim: true, stabilised: true, sticks: [0, 0, 0, 0], paused: false, time_scale: 1 }));
-  await page.waitForTimeout(1000);
-  const measured = await page.evaluate(async () => {
-    window.tiltlab.resetFrameStats();
-    const t0 = performance.now();
-    let raf = 0;
-    await new Promise((done) => {
-      const tick = () => {
-        raf++;
-        const s = window.tiltlab.frameStats();
-        if ((s.frames >= 300 && raf >= 300) || performance.now() - t0 > 240000) done();
-        else requestAnimationFrame(tick);
-      };
-      requestAnimationFrame(tick);
-    });
-    return { raf_fps: raf / ((performance.now() - t0) / 1000), seconds: (performance.now() - t0) / 1000 };
-  });
-  const stats = await page.evaluate(() => window.tiltlab.frameStats());
-  const first = await page.evaluate(() => window.tiltlab.firstFrameMs);
-  const wasmSteps = await page.evaluate(() => window.tiltlab.benchStepsPerSecond(1000000));
-  const size = JSON.parse(fs.readFileSync(path.join(dist, 'size.json')));
-  const figures = { backend: BACKEND, presented_fps: measured.raf_fps, app_fps: stats.fps, measured_s: measured.seconds, frame_median_ms: stats.median_ms, frame_p95_ms: stats.p95_ms, frames: stats.frames, first_frame_ms: first, wasm_steps_per_s: wasmSteps, download_raw_bytes: size.raw_bytes, download_gzip_bytes: size.gzip_bytes };
-  console.log('figures', JSON.stringify(figures));
-  fs.writeFileSync(path.join(out, `browser-figures${suffix}.json`), JSON.stringify(figures, null, 2));
-  assert.ok(stats.frames >= 300, `only ${stats.frames} frames in ${measured.seconds} s`);
-  assert.ok(stats.fps > 0 && measured.raf_fps > 0, JSON.stringify(figures));
-  assert.ok(Number.isFinite(stats.median_ms) && Number.isFinite(stats.p95_ms));
+// The frame figures themselves (300 frames or more, issue 13 part 5) are a
+// benchmark: scripts/frame_bench.mjs. Here: frameStats() reports them, and
+// frames keep coming with the physics running.
+test('frame statistics are reported while the physics runs', async () => {
+  const figures = await measureFrames(page, 20);
+  const wasmSteps = await page.evaluate(() => window.tiltlab.benchStepsPerSecond(200000));
+  console.log('frames', JSON.stringify({ ...figures, wasm_steps_per_s: wasmSteps }));
+  assert.ok(figures.frames >= 20 && figures.raf_frames >= 20, JSON.stringify(figures));
+  assert.ok(figures.app_fps > 0 && figures.presented_fps > 0, JSON.stringify(figures));
+  assert.ok(Number.isFinite(figures.frame_median_ms) && Number.isFinite(figures.frame_p95_ms), JSON.stringify(figures));
+  assert.ok(figures.frame_p95_ms >= figures.frame_median_ms, JSON.stringify(figures));
+  assert.ok(figures.first_frame_ms > 0, JSON.stringify(figures));
   assert.ok(wasmSteps > 1e5, `wasm steps/s ${wasmSteps}`);
 });
 

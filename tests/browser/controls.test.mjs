@@ -134,16 +134,23 @@ const visible = (c) => {
 
 // Scrolls (mouse wheel over the control's column) until the control's centre
 // is in the viewport; returns the control as it now is, or null when gone.
+// A control that three wheel turns in a row leave where it was lies where the
+// wheel does not reach (a window's hidden part, the far side of a clipped
+// row): given up at once, as after the 25 turns this used to take (a minute
+// each on software rendering; the outcome, "vanished", is the same).
 async function reveal(c, find) {
-  for (let i = 0; i < 25; i++) {
+  let stuck = 0;
+  for (let i = 0; i < 25 && stuck < 3; i++) {
     if (visible(c)) return c;
     const [x, y] = centre(c);
     const dy = Math.max(-600, Math.min(600, y - viewport.h / 2));
     await page.mouse.move(Math.max(5, Math.min(viewport.w - 5, x)), viewport.h / 2);
     await page.mouse.wheel(0, dy);
     await frames(2, `scrolling to ${describe(c)}`);
+    const was = c.rect;
     c = find(await controls(`scrolling to ${describe(c)}`));
     if (!c) return null;
+    stuck = c.rect && was && c.rect.every((v, k) => Math.abs(v - was[k]) < 0.5) ? stuck + 1 : 0;
   }
   return visible(c) ? c : null;
 }
@@ -305,6 +312,7 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
   // Radios pressed earlier and now off: pressing one again may enable controls
   // that a mode disabled (the motor sliders under the stabilised mode).
   const retried = new Map(); // radio key -> times pressed again
+  let presetPressed = false;
   let overflowSeen = '';
   const groups = [];
   for (;;) {
@@ -334,7 +342,16 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
       const waiting = disabled.length ? disabled.map(describe) : gone;
       if (waiting.length === 0) break;
       const radio = list.find((c) => c.role === 'radio' && c.enabled && c.toggled === 'false' && pressed.has(keyOf(c)) && (retried.get(keyOf(c)) || 0) < 5);
-      if (radio) {
+      // A mode the app refuses twice (the controller cannot fly the frame the
+      // geometry editor left): back to a preset with its button, once, and
+      // the mode again.
+      const preset = !presetPressed && radio && (retried.get(keyOf(radio)) || 0) >= 2
+        ? list.find((c) => c.role === 'selectable' && c.label === 'Normal' && c.path.length === 0 && c.enabled) : null;
+      if (preset) {
+        presetPressed = true;
+        console.log(`  ${describe(radio)} pressed twice again, ${waiting.length} still waiting: pressing ${describe(preset)} first`);
+        next = preset;
+      } else if (radio) {
         retried.set(keyOf(radio), (retried.get(keyOf(radio)) || 0) + 1);
         console.log(`  ${waiting.length} ${disabled.length ? 'disabled' : 'gone'} (${waiting[0]}...): pressing ${describe(radio)} again`);
         next = radio;

@@ -128,3 +128,32 @@ export async function clickControl(page, label, opts = {}) {
   }
   throw new Error(`"${label}" did not scroll into view`);
 }
+
+/// The default vehicle hovering under the controller for `n` frames (both
+/// requestAnimationFrame callbacks and the app's own frames): what the page
+/// presented and what the app measured. (scripts/frame_bench.mjs: 300 or more; app.test.mjs: a few.)
+export async function measureFrames(page, n) {
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'normal', trim: true, stabilised: true, sticks: [0, 0, 0, 0], paused: false, time_scale: 1 }));
+  await page.waitForTimeout(1000);
+  const measured = await page.evaluate(async (count) => {
+    window.tiltlab.resetFrameStats();
+    const t0 = performance.now();
+    let raf = 0;
+    await new Promise((done) => {
+      const tick = () => {
+        raf++;
+        const s = window.tiltlab.frameStats();
+        if ((s.frames >= count && raf >= count) || performance.now() - t0 > 240000) done();
+        else requestAnimationFrame(tick);
+      };
+      requestAnimationFrame(tick);
+    });
+    return { raf, raf_fps: raf / ((performance.now() - t0) / 1000), seconds: (performance.now() - t0) / 1000 };
+  }, n);
+  const stats = await page.evaluate(() => window.tiltlab.frameStats());
+  const first = await page.evaluate(() => window.tiltlab.firstFrameMs);
+  return {
+    backend: BACKEND, presented_fps: measured.raf_fps, app_fps: stats.fps, measured_s: measured.seconds,
+    frame_median_ms: stats.median_ms, frame_p95_ms: stats.p95_ms, frames: stats.frames, raf_frames: measured.raf, first_frame_ms: first,
+  };
+}

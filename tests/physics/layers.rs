@@ -53,9 +53,36 @@ fn uses(text: &str, layers: &[&str]) -> Vec<String> {
         .collect()
 }
 
+/// The physics crate's sources (crates/physics/src).
+fn physics_src() -> Vec<(String, String)> {
+    sources(&Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/physics/src"))
+}
+
 #[test]
 fn physics_imports_nothing_above_it() {
-    let files = src("physics");
+    // A crate of its own, so it cannot name Tiltlab's other layers; what is
+    // checked here: its manifest lists no UI, GPU or web crate, and no
+    // source names one.
+    let manifest = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/physics/Cargo.toml"),
+    )
+    .unwrap();
+    let deps = manifest.split("[dependencies]").nth(1).unwrap();
+    for name in [
+        "tiltlab",
+        "egui",
+        "eframe",
+        "wgpu",
+        "winit",
+        "wasm-bindgen",
+        "web-sys",
+    ] {
+        assert!(
+            !deps.lines().any(|l| l.trim_start().starts_with(name)),
+            "the physics crate depends on {name}"
+        );
+    }
+    let files = physics_src();
     assert!(files.len() >= 10, "found {} files", files.len());
     for (path, text) in files {
         let bad = uses(&text, &["formats", "studies", "app", "cli", "web"]);
@@ -81,7 +108,10 @@ fn formats_import_only_the_physics() {
 
 #[test]
 fn no_source_file_is_over_500_lines() {
-    for (path, text) in sources(&Path::new(env!("CARGO_MANIFEST_DIR")).join("src")) {
+    for (path, text) in sources(&Path::new(env!("CARGO_MANIFEST_DIR")).join("src"))
+        .into_iter()
+        .chain(physics_src())
+    {
         let n = text.lines().count();
         assert!(n <= 500, "{path} has {n} lines");
     }

@@ -18,10 +18,10 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::physics::dynamics::{quat_from_euler, Held, Model, MotorOutput};
-use crate::physics::error::ModelError;
-use crate::physics::propeller::Propeller;
-use crate::physics::vehicle::{Environment, Servo, Vehicle, MAX_TILT_DEG};
+use crate::dynamics::{quat_from_euler, Held, Model, MotorOutput};
+use crate::error::ModelError;
+use crate::propeller::Propeller;
+use crate::vehicle::{Environment, Servo, Vehicle, MAX_TILT_DEG};
 
 /// A trim solution.
 #[derive(Clone, Debug, PartialEq)]
@@ -66,7 +66,7 @@ const RELATIVE_TOLERANCE: f64 = 1e-9;
 
 /// "with motor 3 failed and motor 5 stuck at 5200 rpm, " (empty when all work).
 fn failure_words(vehicle: &Vehicle) -> String {
-    use crate::physics::vehicle::MotorState;
+    use crate::vehicle::MotorState;
     let words: Vec<String> = vehicle
         .motors
         .iter()
@@ -172,7 +172,7 @@ fn level_trim(vehicle: &Vehicle, env: &Environment) -> Result<Trim, ModelError> 
     let mut thrust = vec![0.0; n];
     for _ in 0..50 {
         // Columns of failed and stuck motors are zero here: their commands move nothing.
-        let a = crate::physics::effectiveness::matrix(vehicle, &rpm);
+        let a = crate::effectiveness::matrix(vehicle, &rpm);
         if !a.iter().all(|x| x.is_finite()) {
             // nalgebra's SVD never ends on a matrix that is not finite.
             return Err(ModelError::NoTrim(format!(
@@ -183,7 +183,7 @@ fn level_trim(vehicle: &Vehicle, env: &Environment) -> Result<Trim, ModelError> 
         for (i, m) in vehicle.motors.iter().enumerate() {
             if !working[i] && held_thrust_n[i] > 0.0 {
                 let k = m.propeller.torque_to_thrust_m(rpm[i]);
-                let (d, moment) = crate::physics::effectiveness::column(
+                let (d, moment) = crate::effectiveness::column(
                     m.position_body_m,
                     m.thrust_dir_body(),
                     m.spin.sign(),

@@ -2,10 +2,10 @@
 
 use glam::DVec3;
 
-use crate::physics::dynamics::{Deriv, Held, Model, MotorOutput, State, Wrench};
-use crate::physics::error::ModelError;
-use crate::physics::kernel::{self, KDeriv, KState};
-use crate::physics::vehicle::{Environment, Vehicle};
+use crate::dynamics::{Deriv, Held, Model, MotorOutput, State, Wrench};
+use crate::error::ModelError;
+use crate::kernel::{self, KDeriv, KState};
+use crate::vehicle::{Environment, Vehicle};
 
 /// Divergence limits: a run whose state passes one of these stops with a message.
 pub mod limits {
@@ -56,7 +56,7 @@ impl Simulator {
     pub fn new(vehicle: Vehicle, env: Environment, dt_s: f64) -> Result<Self, ModelError> {
         vehicle.validate()?;
         env.validate()?;
-        crate::physics::error::positive("run.dt_s", dt_s)?;
+        crate::error::positive("run.dt_s", dt_s)?;
         if dt_s > 1.0 {
             return Err(ModelError::invalid(
                 "run.dt_s",

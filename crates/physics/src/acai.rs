@@ -26,10 +26,10 @@
 use glam::DVec3;
 use nalgebra::DMatrix;
 
-use crate::physics::effectiveness;
-use crate::physics::error::{finite, positive, ModelError};
-use crate::physics::trim::rpm_for_static_thrust;
-use crate::physics::vehicle::{Environment, Spin, Vehicle};
+use crate::effectiveness;
+use crate::error::{finite, positive, ModelError};
+use crate::trim::rpm_for_static_thrust;
+use crate::vehicle::{Environment, Spin, Vehicle};
 
 /// A point of control space: (upward thrust N, roll L, pitch M, yaw N moment N m).
 pub type Control = [f64; 4];
@@ -370,7 +370,7 @@ pub fn hover_point(vehicle: &Vehicle, env: &Environment) -> Control {
     let mut u = [vehicle.mass_kg * env.gravity_m_s2, 0.0, 0.0, 0.0];
     let rho = env.air_density_kg_m3;
     for m in &vehicle.motors {
-        if let crate::physics::vehicle::MotorState::Stuck { rpm } = m.state {
+        if let crate::vehicle::MotorState::Stuck { rpm } = m.state {
             let held = Rotor {
                 position_body_m: m.position_body_m,
                 thrust_dir_body: m.thrust_dir_body(),

@@ -2,10 +2,10 @@
 
 use glam::DVec3;
 
-use crate::physics::error::ModelError;
-use crate::physics::names::{named_impls, Named};
-use crate::physics::propeller::Propeller;
-use crate::physics::vehicle::{Motor, Options, Spin, Vehicle};
+use crate::error::ModelError;
+use crate::names::{named_impls, Named};
+use crate::propeller::Propeller;
+use crate::vehicle::{Motor, Options, Spin, Vehicle};
 
 /// Table 1: vehicle mass, kg (1.5 kg for the V-tail in the yaw test).
 pub const MASS_KG: f64 = 1.2;

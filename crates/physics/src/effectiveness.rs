@@ -9,8 +9,8 @@
 use glam::DVec3;
 use nalgebra::DMatrix;
 
-use crate::physics::axes::{Axis, PerAxis};
-use crate::physics::vehicle::Vehicle;
+use crate::axes::{Axis, PerAxis};
+use crate::vehicle::Vehicle;
 
 /// The 6 x N effectiveness matrix (N per N of thrust; N m per N) at speeds `rpm`.
 /// A failed or stuck motor's column is zero: its command moves nothing, so
@@ -134,8 +134,7 @@ pub fn allocation(vehicle: &Vehicle, rpm: &[f64]) -> Allocation {
 pub fn authority(vehicle: &Vehicle, rho_kg_m3: f64, trim_rpm: &[f64], max_rpm: f64) -> Authority {
     let alloc = allocation(vehicle, trim_rpm);
     let n = vehicle.motors.len();
-    let thrust =
-        |m: &crate::physics::vehicle::Motor, rpm: f64| m.propeller.static_thrust_n(rho_kg_m3, rpm);
+    let thrust = |m: &crate::vehicle::Motor, rpm: f64| m.propeller.static_thrust_n(rho_kg_m3, rpm);
     let f_trim: Vec<f64> = vehicle
         .motors
         .iter()

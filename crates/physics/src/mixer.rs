@@ -1,12 +1,12 @@
 //! The mixer: from a wanted body moment and total thrust to the motor speeds
 //! that make it, allocated as the controller allocates
-//! ([`crate::physics::control`], step 4).
+//! ([`crate::control`], step 4).
 //!
 //! About a trim with thrusts `f_trim` (which cancel every moment and carry
 //! the weight `m g`), the wanted thrust of each motor is
 //! `f = (T / m g) f_trim + P [0; L; M; N]`, with `P` the pseudo-inverse of
 //! the [Fz; L; M; N] rows of the effectiveness matrix at the trim speeds
-//! ([`crate::physics::effectiveness::allocation`]). Each motor is limited to
+//! ([`crate::effectiveness::allocation`]). Each motor is limited to
 //! thrusts between 0 and its static thrust at `max_rpm`; a motor whose
 //! wanted thrust lies outside is clamped and flagged as saturated. Thrust
 //! turns into speed through the static CT. The moment those speeds really
@@ -22,13 +22,13 @@
 
 use glam::DVec3;
 
-use crate::physics::axes::Axis;
-use crate::physics::dynamics::State;
-use crate::physics::effectiveness::allocation;
-use crate::physics::error::{finite, positive, ModelError};
-use crate::physics::moments::moment_parts;
-use crate::physics::trim::rpm_for_static_thrust;
-use crate::physics::vehicle::{Environment, Vehicle};
+use crate::axes::Axis;
+use crate::dynamics::State;
+use crate::effectiveness::allocation;
+use crate::error::{finite, positive, ModelError};
+use crate::moments::moment_parts;
+use crate::trim::rpm_for_static_thrust;
+use crate::vehicle::{Environment, Vehicle};
 
 /// What to mix.
 #[derive(Clone, Copy, Debug, PartialEq)]

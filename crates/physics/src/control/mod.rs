@@ -27,7 +27,7 @@
 //! 4. **Allocation**: `f = (T / m g) f_trim + P [0, tau]`, with `f_trim` the
 //!    trim thrusts (which already cancel every moment, the V-tail's drag
 //!    torques included) and `P` the pseudo-inverse of the [Fz; L; M; N] rows of
-//!    the effectiveness matrix at trim ([`crate::physics::effectiveness`]).
+//!    the effectiveness matrix at trim ([`crate::effectiveness`]).
 //!    **Saturation**: each motor's thrust is bounded by 0 and its static
 //!    thrust at `max_rpm`. The collective is scaled back until it fits, and
 //!    moved further (down near full throttle, up near zero) where that leaves
@@ -43,10 +43,10 @@
 use glam::{DQuat, DVec3};
 use nalgebra::DMatrix;
 
-use crate::physics::dynamics::{euler_from_quat, quat_from_euler, State};
-use crate::physics::error::ModelError;
-use crate::physics::trim::{rpm_for_static_thrust, trim};
-use crate::physics::vehicle::{Environment, Vehicle};
+use crate::dynamics::{euler_from_quat, quat_from_euler, State};
+use crate::error::ModelError;
+use crate::trim::{rpm_for_static_thrust, trim};
+use crate::vehicle::{Environment, Vehicle};
 
 mod gains;
 pub use gains::{Gains, Mode, Setpoint, Sticks};
@@ -79,7 +79,7 @@ pub struct Controller {
     gravity_m_s2: f64,
     inertia_kg_m2: DVec3,
     rho_kg_m3: f64,
-    propellers: Vec<crate::physics::Propeller>,
+    propellers: Vec<crate::Propeller>,
     /// Trim thrust per motor, N.
     trim_thrust_n: Vec<f64>,
     /// Thrust at `max_rpm` per motor, N.
@@ -104,7 +104,7 @@ impl Controller {
             ModelError::invalid("controller", format!("needs a trim to fly about: {e}"))
         })?;
         let rho = env.air_density_kg_m3;
-        let a = crate::physics::effectiveness::matrix(vehicle, &t.rpm);
+        let a = crate::effectiveness::matrix(vehicle, &t.rpm);
         let n = vehicle.motors.len();
         let c = DMatrix::from_fn(4, n, |r, k| a[(r + 2, k)]);
         let svd = c.clone().svd(true, true);

@@ -10,10 +10,10 @@
 
 use glam::DVec3;
 
-use crate::physics::names::{named_impls, Named};
-use crate::physics::presets::{Preset, INERTIA_KG_M2, MASS_KG, ROTOR_INERTIA_KG_M2};
-use crate::physics::propeller::Propeller;
-use crate::physics::vehicle::{Motor, MotorState, Options, Servo, Spin, Vehicle};
+use crate::names::{named_impls, Named};
+use crate::presets::{Preset, INERTIA_KG_M2, MASS_KG, ROTOR_INERTIA_KG_M2};
+use crate::propeller::Propeller;
+use crate::vehicle::{Motor, MotorState, Options, Servo, Spin, Vehicle};
 
 /// The distance of the paper's motors from the centre, `0.2 sqrt 2` m.
 pub const PAPER_RADIUS_M: f64 = 0.282_842_712_474_619;

@@ -1,6 +1,6 @@
 //! Numbers that are one f64 or several vehicles' f64 side by side, and the
 //! 3-vectors, quaternions and matrices the integrator needs, written once
-//! for both ([`crate::physics::kernel`] is generic over [`Lane`]).
+//! for both ([`crate::kernel`] is generic over [`Lane`]).
 //!
 //! Every operation is the one glam does, in glam's order (`dot` is
 //! `(x x' + y y') + z z'`, a matrix times a vector sums its columns left to
@@ -31,7 +31,7 @@ pub(crate) trait Lane:
     /// `a` where `m`, else `b`.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     /// `clamp(self, floor, ceil)` by comparisons, as
-    /// [`crate::physics::propeller::clamp_j`] (a zero keeps its sign).
+    /// [`crate::propeller::clamp_j`] (a zero keeps its sign).
     fn clamp_between(self, floor: Self, ceil: Self) -> Self;
     /// Each vehicle's `x != 0`.
     fn nonzero(self) -> Self::Mask;
@@ -81,7 +81,7 @@ impl Lane for f64 {
     }
     #[inline(always)]
     fn clamp_between(self, floor: Self, ceil: Self) -> Self {
-        crate::physics::propeller::clamp_j(self, floor, ceil)
+        crate::propeller::clamp_j(self, floor, ceil)
     }
     #[inline(always)]
     fn nonzero(self) -> bool {
@@ -205,7 +205,7 @@ impl<const L: usize> Lane for Lanes<L> {
     fn clamp_between(self, floor: Self, ceil: Self) -> Self {
         let mut out = self.0;
         for (i, o) in out.iter_mut().enumerate() {
-            *o = crate::physics::propeller::clamp_j(*o, floor.0[i], ceil.0[i]);
+            *o = crate::propeller::clamp_j(*o, floor.0[i], ceil.0[i]);
         }
         Self(out)
     }
@@ -363,8 +363,21 @@ pub(crate) struct M3<T> {
 impl<T: Lane> M3<T> {
     /// glam's `DMat3::from_quat` (the rotation of a unit quaternion).
     #[inline(always)]
+    #[cfg(test)]
     pub fn from_quat(q: Q4<T>) -> Self {
-        let one = T::splat(1.0);
+        Self::from_quat_with_one(q, T::splat(1.0))
+    }
+    /// `|q|^2` times the rotation of `q / |q|`, for any `q`: glam's formula
+    /// with its 1 replaced by `|q|^2` (every entry a quadratic form in q).
+    /// Divided by `|q|^2` it rotates as the normalised quaternion, without
+    /// a square root, and the division can wait for the product
+    /// ([`Rotation`]).
+    #[inline(always)]
+    pub fn from_quat_homogeneous(q: Q4<T>, norm2: T) -> Self {
+        Self::from_quat_with_one(q, norm2)
+    }
+    #[inline(always)]
+    fn from_quat_with_one(q: Q4<T>, one: T) -> Self {
         let x2 = q.x + q.x;
         let y2 = q.y + q.y;
         let z2 = q.z + q.z;

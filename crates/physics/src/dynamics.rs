@@ -4,13 +4,11 @@ use std::f64::consts::TAU;
 
 use glam::{DQuat, DVec3};
 
-use crate::physics::axes::PerAxis;
-use crate::physics::fused::FusedMotors;
+use crate::axes::PerAxis;
+use crate::fused::FusedMotors;
 
-use crate::physics::propeller::{
-    Coefficients, LinearSegment, PropellerKind, PropellerTable, RpmBracket,
-};
-use crate::physics::vehicle::{Environment, Vehicle};
+use crate::propeller::{Coefficients, LinearSegment, PropellerKind, PropellerTable, RpmBracket};
+use crate::vehicle::{Environment, Vehicle};
 
 /// The rigid body's state.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -4,13 +4,13 @@
 
 use glam::DVec3;
 
-use crate::physics::control::{Controller, Gains, Setpoint};
-use crate::physics::dynamics::State;
-use crate::physics::error::ModelError;
-use crate::physics::sequences::{Sequence, SequenceDrive};
-use crate::physics::sim::{Inputs, Simulator, StepRecord};
-use crate::physics::trim::trim;
-use crate::physics::vehicle::{Environment, MotorState, Vehicle};
+use crate::control::{Controller, Gains, Setpoint};
+use crate::dynamics::State;
+use crate::error::ModelError;
+use crate::sequences::{Sequence, SequenceDrive};
+use crate::sim::{Inputs, Simulator, StepRecord};
+use crate::trim::trim;
+use crate::vehicle::{Environment, MotorState, Vehicle};
 
 /// The most steps one run may take (over 27 hours at 1 ms).
 pub const MAX_STEPS: u64 = 100_000_000;
@@ -61,7 +61,7 @@ pub struct RunSpec {
     pub steps: Vec<Pulse<Vec<f64>>>,
     pub disturbances: Vec<Pulse<Disturbance>>,
     pub setpoints: Vec<Pulse<Setpoint>>,
-    /// Steps, doublets and chirps on one motor or one axis ([`crate::physics::sequences`]).
+    /// Steps, doublets and chirps on one motor or one axis ([`crate::sequences`]).
     pub sequences: Vec<Sequence>,
     /// Motors that fail, stick or recover during the run, in any order.
     pub failures: Vec<FailureEvent>,
@@ -83,7 +83,7 @@ impl FailureEvent {
 
     /// Checks it against a vehicle of `motors` motors, naming `field`.
     pub fn validate(&self, field: &str, motors: usize) -> Result<(), ModelError> {
-        crate::physics::error::finite(&format!("{field}.start_s"), self.start_s)?;
+        crate::error::finite(&format!("{field}.start_s"), self.start_s)?;
         if self.start_s < 0.0 {
             return Err(ModelError::invalid(
                 format!("{field}.start_s"),
@@ -97,13 +97,13 @@ impl FailureEvent {
             ));
         }
         if let MotorState::Stuck { rpm } = self.state {
-            let r = crate::physics::error::finite(&format!("{field}.stuck_rpm"), rpm)?;
-            if !(0.0..=crate::physics::vehicle::MAX_STUCK_RPM).contains(&r) {
+            let r = crate::error::finite(&format!("{field}.stuck_rpm"), rpm)?;
+            if !(0.0..=crate::vehicle::MAX_STUCK_RPM).contains(&r) {
                 return Err(ModelError::invalid(
                     format!("{field}.stuck_rpm"),
                     format!(
                         "must be within 0..{} rpm, got {r}",
-                        crate::physics::vehicle::MAX_STUCK_RPM
+                        crate::vehicle::MAX_STUCK_RPM
                     ),
                 ));
             }
@@ -260,7 +260,7 @@ impl Scenario {
                 let t = trim(&self.vehicle, &self.environment)?;
                 let mut initial = self.initial;
                 if t.solved_servos {
-                    let yaw = crate::physics::dynamics::euler_from_quat(initial.nav_from_body).yaw;
+                    let yaw = crate::dynamics::euler_from_quat(initial.nav_from_body).yaw;
                     initial.nav_from_body = t.attitude(yaw);
                 }
                 Ok((t.vehicle(&self.vehicle), initial, t.rpm))
@@ -316,7 +316,7 @@ impl Scenario {
 
 /// One scenario's flight under way: what [`Scenario::run`] keeps from step
 /// to step besides the simulator (which the caller steps, alone or in a
-/// [`crate::physics::batch::BatchSimulator`]).
+/// [`crate::batch::BatchSimulator`]).
 pub(crate) struct Flight<'a> {
     sc: &'a Scenario,
     every: u64,

@@ -1,16 +1,16 @@
 //! The integrator's arithmetic, written once for one vehicle (`f64`) and for
-//! several side by side ([`Lanes`](crate::physics::lanes::Lanes), the batched
+//! several side by side ([`Lanes`](crate::lanes::Lanes), the batched
 //! simulator): the body airspeed, the motors' fused map
-//! ([`crate::physics::fused`]), the rigid body (MODEL.md, "Rigid body":
+//! ([`crate::fused`]), the rigid body (MODEL.md, "Rigid body":
 //! eqs. 5, 6, 20-22 and 27, body drag and disturbances), the RK4 stage
-//! update and the RK4 sum. [`crate::physics::sim::Simulator`] and
-//! [`crate::physics::batch::BatchSimulator`] both step through these
+//! update and the RK4 sum. [`crate::sim::Simulator`] and
+//! [`crate::batch::BatchSimulator`] both step through these
 //! functions, so a lane of a batch gives the one-vehicle simulator's bits.
 
-use crate::physics::lanes::{Lane, M3, Q4, V3};
+use crate::lanes::{Lane, M3, Q4, V3};
 
 /// One motor's part of the fused map: its wrench is affine in its clamped J
-/// (see [`crate::physics::fused`]).
+/// (see [`crate::fused`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct MotorMap<T> {
     /// Unit thrust direction d (body).
@@ -52,7 +52,7 @@ pub(crate) struct MotorSum<T> {
     pub momentum_body: V3<T>,
 }
 
-/// The body's constants (one vehicle's [`crate::physics::dynamics::Model`]).
+/// The body's constants (one vehicle's [`crate::dynamics::Model`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Body<T> {
     pub inv_mass_per_kg: T,
@@ -64,7 +64,7 @@ pub(crate) struct Body<T> {
     pub drag_quadratic: T,
 }
 
-/// The state ([`crate::physics::dynamics::State`]) in lanes.
+/// The state ([`crate::dynamics::State`]) in lanes.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct KState<T> {
     pub position_nav_m: V3<T>,
@@ -82,11 +82,14 @@ pub(crate) struct KDeriv<T> {
     pub d_rate: V3<T>,
 }
 
-/// The attitude matrix `body_from_nav` of a state and its body airspeed, m/s.
+/// The attitude `body_from_nav` of a state and its body airspeed, m/s.
+/// The rotation is that of the normalised quaternion: a stage state's is
+/// not unit (MODEL.md, "Rigid body"), and a non-unit one would scale the
+/// airspeed and the thrust's push by `|q|^2`.
 #[inline(always)]
-pub(crate) fn body_air<T: Lane>(s: &KState<T>, wind_nav_m_s: V3<T>) -> (M3<T>, V3<T>) {
-    let body_from_nav = M3::from_quat(s.nav_from_body).transpose();
-    let air = body_from_nav.mul_vec(s.velocity_nav_m_s - wind_nav_m_s);
+pub(crate) fn body_air<T: Lane>(s: &KState<T>, wind_nav_m_s: V3<T>) -> (Rotation<T>, V3<T>) {
+    let body_from_nav = Rotation::body_from_nav(s.nav_from_body);
+    let air = body_from_nav.in_body_axes(s.velocity_nav_m_s - wind_nav_m_s);
     (body_from_nav, air)
 }
 
@@ -123,7 +126,7 @@ pub(crate) fn fused_wrench<T: Lane>(
 pub(crate) fn rigid_body<T: Lane>(
     s: &KState<T>,
     body: &Body<T>,
-    body_from_nav: &M3<T>,
+    body_from_nav: &Rotation<T>,
     air_body: V3<T>,
     force_body_n: V3<T>,
     moment_body_n_m: V3<T>,
@@ -143,9 +146,7 @@ pub(crate) fn rigid_body<T: Lane>(
         );
     }
     let zero = T::splat(0.0);
-    let accel_nav = body_from_nav
-        .transpose()
-        .mul_vec(force.scale(body.inv_mass_per_kg))
+    let accel_nav = body_from_nav.in_nav_axes(force.scale(body.inv_mass_per_kg))
         + V3::new(zero, zero, body.gravity_m_s2);
     let iw = body.inertia_kg_m2.times(w);
     let d_rate = (moment_body_n_m - w.cross(iw)).times(body.inv_inertia);
@@ -200,5 +201,74 @@ pub(crate) fn rk4_sum<T: Lane>(s0: &KState<T>, k: &[KDeriv<T>; 4], sixth: T) -> 
         velocity_nav_m_s: s0.velocity_nav_m_s + v(|d| d.d_velocity),
         nav_from_body: (s0.nav_from_body + q.scale(sixth)).normalize(),
         rate_body_rad_s: s0.rate_body_rad_s + v(|d| d.d_rate),
+    }
+}
+
+/// The rotation `body_from_nav` of an RK4 stage's quaternion q, which is
+/// not unit (MODEL.md: rotate with the normalised stage quaternion): the
+/// homogeneous matrix `|q|^2 R(q / |q|)` (transposed) and `1 / |q|^2`,
+/// applied as `(M v) / |q|^2`, so that the one division runs beside the
+/// product instead of before it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Rotation<T> {
+    body_from_nav_scaled: M3<T>,
+    inv_norm2: T,
+}
+
+impl<T: Lane> Rotation<T> {
+    /// `body_from_nav` of the stage quaternion `nav_from_body`.
+    #[inline(always)]
+    pub fn body_from_nav(nav_from_body: Q4<T>) -> Self {
+        let q = nav_from_body;
+        let n2 = (q.x * q.x) + (q.y * q.y) + (q.z * q.z) + (q.w * q.w);
+        Self {
+            body_from_nav_scaled: M3::from_quat_homogeneous(q, n2).transpose(),
+            inv_norm2: T::splat(1.0).div(n2),
+        }
+    }
+    /// A navigation-frame vector in body axes.
+    #[inline(always)]
+    pub fn in_body_axes(&self, v_nav: V3<T>) -> V3<T> {
+        self.body_from_nav_scaled
+            .mul_vec(v_nav)
+            .scale(self.inv_norm2)
+    }
+    /// A body-frame vector in navigation axes.
+    #[inline(always)]
+    pub fn in_nav_axes(&self, v_body: V3<T>) -> V3<T> {
+        self.body_from_nav_scaled
+            .transpose()
+            .mul_vec(v_body)
+            .scale(self.inv_norm2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{DMat3, DQuat, DVec3};
+
+    use super::*;
+
+    #[test]
+    fn a_stage_rotation_is_that_of_the_normalised_quaternion() {
+        let q = DQuat::from_xyzw(0.3, -0.5, 0.2, 0.9) * 1.000_000_3;
+        let a = DVec3::new(1.5, -2.25e-3, 7.0e2);
+        let b = DVec3::new(-0.1, 3.3, 1.0 / 3.0);
+        // A stage quaternion far from unit rotates as its normalised self.
+        for k in [1.0, 1.37, 0.61] {
+            let stage = Rotation::<f64>::body_from_nav((q * k).into());
+            let unit = DMat3::from_quat(q.normalize());
+            let got = DVec3::from(stage.in_body_axes(a.into()));
+            let want = unit.transpose() * a;
+            assert!(
+                (got - want).length() <= 1e-14 * a.length(),
+                "{k}: {got} {want}"
+            );
+            let got = DVec3::from(stage.in_nav_axes(b.into()));
+            assert!(
+                (got - unit * b).length() <= 1e-14 * b.length(),
+                "{k}: {got}"
+            );
+        }
     }
 }

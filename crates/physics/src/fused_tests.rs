@@ -7,10 +7,10 @@ use std::sync::Arc;
 
 use glam::{DQuat, DVec3};
 
-use crate::physics::dynamics::{Held, Model, MotorOutput, Quiet, State};
-use crate::physics::presets::Preset;
-use crate::physics::propeller::{Propeller, PropellerKind, PropellerTable, RpmBlock};
-use crate::physics::vehicle::{Environment, Vehicle};
+use crate::dynamics::{Held, Model, MotorOutput, Quiet, State};
+use crate::presets::Preset;
+use crate::propeller::{Propeller, PropellerKind, PropellerTable, RpmBlock};
+use crate::vehicle::{Environment, Vehicle};
 
 /// A small deterministic generator (xorshift64*), uniform in `lo..hi`.
 struct Rng(u64);
@@ -219,6 +219,67 @@ fn a_step_by_the_fused_map_stays_with_the_reference_derivative() {
                 );
                 assert_eq!(d.d_attitude, reference.d_attitude);
                 assert_eq!(d.d_position, reference.d_position);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_stage_quaternion_off_unit_rotates_as_its_normalised_self() {
+    // MODEL.md: inside a step the stage quaternion `q + k dq` is not unit,
+    // and vectors are rotated with the normalised one. With wind, so that
+    // the airspeed (and through it J, thrust and torque) depends on the
+    // rotation too: scaling q changes no force, moment or acceleration
+    // (before this was honoured, a 1 % longer q pushed about 2 % harder),
+    // and scales the attitude rate `0.5 q (0, w)` with it.
+    let env = Environment {
+        wind_nav_m_s: DVec3::new(3.0, -1.0, 0.5),
+        ..Environment::default()
+    };
+    let mut rng = Rng(23);
+    for v in vehicles() {
+        let model = Model::new(&v, &env);
+        for _ in 0..50 {
+            let rpm: Vec<f64> = (0..v.motors.len())
+                .map(|_| rng.next(2000.0, 10_000.0))
+                .collect();
+            let unit = State {
+                position_nav_m: rng.vec(10.0),
+                velocity_nav_m_s: rng.vec(5.0),
+                nav_from_body: DQuat::from_scaled_axis(rng.vec(1.0)),
+                rate_body_rad_s: rng.vec(3.0),
+            };
+            let mut held = Held::default();
+            model.hold(&rpm, DVec3::ZERO, DVec3::ZERO, &mut held);
+            let mut out = vec![MotorOutput::default(); v.motors.len()];
+            let want = model.derivative_reference(&unit, &held, &mut out);
+            for k in [0.97, 1.01, 1.2] {
+                let stage = State {
+                    nav_from_body: unit.nav_from_body * k,
+                    ..unit
+                };
+                let mut out_k = vec![MotorOutput::default(); v.motors.len()];
+                let mut held_k = held.clone();
+                let first = model.derivative_first(&stage, &mut held_k, &mut out_k);
+                let quiet = model.derivative_quiet(&stage, &held_k);
+                let reference = model.derivative_reference(&stage, &held, &mut out_k);
+                for d in [first, quiet, reference] {
+                    let a = (d.d_velocity - want.d_velocity).length();
+                    let b = (d.d_rate - want.d_rate).length();
+                    assert!(
+                        a <= 1e-12 * (1.0 + want.d_velocity.length()),
+                        "{k}: accel {a}"
+                    );
+                    assert!(
+                        b <= 1e-12 * (1.0 + want.d_rate.length()),
+                        "{k}: angular accel {b}"
+                    );
+                    let q = d.d_attitude - want.d_attitude * k;
+                    assert!(
+                        q.length() <= 1e-12 * (1.0 + want.d_attitude.length()),
+                        "{k}: dq {q}"
+                    );
+                }
             }
         }
     }

@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::physics::control::DEFAULT_MAX_RPM;
-use crate::physics::error::{finite, ModelError};
+use crate::control::DEFAULT_MAX_RPM;
+use crate::error::{finite, ModelError};
 
 /// How the sticks are read.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -104,7 +104,7 @@ impl Gains {
                 format!("must be at most 80 deg, got {}", self.max_tilt_deg),
             ));
         }
-        crate::physics::error::positive(&format!("{prefix}.max_rpm"), self.max_rpm)?;
+        crate::error::positive(&format!("{prefix}.max_rpm"), self.max_rpm)?;
         non_negative("max_rpm", self.max_rpm)?;
         Ok(())
     }

@@ -14,13 +14,13 @@
 use glam::DVec3;
 use serde::{Serialize, Serializer};
 
-use crate::physics::axes::{Axis, PerAxis};
-use crate::physics::dynamics::{Held, Model, MotorTerms, Sink, State, Wrench};
-use crate::physics::effectiveness::static_power_w;
-use crate::physics::error::ModelError;
-use crate::physics::sim::{Inputs, Simulator};
-use crate::physics::trim::trim;
-use crate::physics::vehicle::{Environment, Vehicle};
+use crate::axes::{Axis, PerAxis};
+use crate::dynamics::{Held, Model, MotorTerms, Sink, State, Wrench};
+use crate::effectiveness::static_power_w;
+use crate::error::ModelError;
+use crate::sim::{Inputs, Simulator};
+use crate::trim::trim;
+use crate::vehicle::{Environment, Vehicle};
 
 /// Writes a vector as `[x, y, z]`.
 fn vec3<S: Serializer>(v: &DVec3, s: S) -> Result<S::Ok, S::Error> {

@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use crate::physics::error::ModelError;
+use crate::error::ModelError;
 
 /// Thrust and power coefficients at one operating point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -438,9 +438,9 @@ pub struct Propeller {
 impl Propeller {
     /// A constant-coefficient propeller.
     pub fn constant(diameter_m: f64, ct: f64, cp: f64) -> Result<Self, ModelError> {
-        crate::physics::error::positive("propeller.diameter_m", diameter_m)?;
-        crate::physics::error::positive("propeller.ct", ct)?;
-        crate::physics::error::positive("propeller.cp", cp)?;
+        crate::error::positive("propeller.diameter_m", diameter_m)?;
+        crate::error::positive("propeller.ct", ct)?;
+        crate::error::positive("propeller.cp", cp)?;
         Ok(Self {
             name: format!("constant ct={ct} cp={cp}"),
             diameter_m,

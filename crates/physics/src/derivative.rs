@@ -1,17 +1,16 @@
 //! The state derivative the integrator uses (MODEL.md, "Rigid body"), by
 //! the per-motor terms ([`Model::derivative_impl`], the reference, which a
 //! moment breakdown sees term by term) or, inside a step, by the motors'
-//! fused map ([`crate::physics::fused`]) where it holds. The arithmetic
-//! after the motors (airspeed, rigid body) is [`crate::physics::kernel`]'s,
+//! fused map ([`crate::fused`]) where it holds. The arithmetic
+//! after the motors (airspeed, rigid body) is [`crate::kernel`]'s,
 //! which the batched simulator shares.
 
 use glam::DVec3;
 
-use crate::physics::dynamics::{
-    Deriv, Held, Model, MotorOutput, Outputs, Quiet, Sink, State, Wrench,
-};
-use crate::physics::kernel::{self, Body, KDeriv, KState};
-use crate::physics::lanes::{M3, V3};
+use crate::dynamics::{Deriv, Held, Model, MotorOutput, Outputs, Quiet, Sink, State, Wrench};
+use crate::kernel::Rotation;
+use crate::kernel::{self, Body, KDeriv, KState};
+use crate::lanes::V3;
 
 impl Model {
     /// The body's constants as the kernel takes them.
@@ -114,7 +113,7 @@ impl Model {
         &self,
         s: &KState<f64>,
         body: &Body<f64>,
-        body_from_nav: &M3<f64>,
+        body_from_nav: &Rotation<f64>,
         air_body: V3<f64>,
         motors: Wrench,
         held: &Held,

@@ -61,34 +61,36 @@ pub fn parse<T: Named>(s: &str) -> Result<T, UnknownName> {
         })
 }
 
-/// `FromStr`, `Display` and serde (as the key) for a [`Named`] enum.
+/// `FromStr`, `Display` and serde (as the key) for a [`Named`] enum (the
+/// caller needs `serde` among its dependencies).
+#[macro_export]
 macro_rules! named_impls {
     ($t:ty) => {
         impl std::str::FromStr for $t {
-            type Err = $crate::physics::names::UnknownName;
+            type Err = $crate::names::UnknownName;
             fn from_str(s: &str) -> Result<Self, Self::Err> {
-                $crate::physics::names::parse(s)
+                $crate::names::parse(s)
             }
         }
 
         impl std::fmt::Display for $t {
             fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str($crate::physics::names::Named::key(*self))
+                f.write_str($crate::names::Named::key(*self))
             }
         }
 
         impl serde::Serialize for $t {
             fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                s.serialize_str($crate::physics::names::Named::key(*self))
+                s.serialize_str($crate::names::Named::key(*self))
             }
         }
 
         impl<'de> serde::Deserialize<'de> for $t {
             fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
                 let s = <std::borrow::Cow<'de, str> as serde::Deserialize>::deserialize(d)?;
-                $crate::physics::names::parse(&s).map_err(serde::de::Error::custom)
+                $crate::names::parse(&s).map_err(serde::de::Error::custom)
             }
         }
     };
 }
-pub(crate) use named_impls;
+pub use crate::named_impls;

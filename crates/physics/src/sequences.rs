@@ -11,21 +11,21 @@
 //!
 //! Outside the window the value is 0. On a run at step `dt` the value is held
 //! over each step (MODEL.md zero-order hold) and taken at `t = k dt`; the
-//! window is counted in steps as [`crate::physics::run::Pulse`] counts it.
+//! window is counted in steps as [`crate::run::Pulse`] counts it.
 //!
 //! An axis channel is mixed about the run's base speeds (the trim, or the
 //! speeds given): the minimum-norm change of each motor's thrust that makes
 //! the asked change of that axis and none of the other three
-//! ([`crate::physics::effectiveness::allocation`], the controller's and the
+//! ([`crate::effectiveness::allocation`], the controller's and the
 //! mixer's allocation), turned into speed through the static CT. A motor
 //! channel adds its value to the motor's speed.
 
-use crate::physics::effectiveness::allocation;
-use crate::physics::error::{finite, positive, ModelError};
-use crate::physics::names::{named_impls, Named};
-use crate::physics::propeller::Propeller;
-use crate::physics::trim::rpm_for_static_thrust;
-use crate::physics::vehicle::{Environment, Vehicle};
+use crate::effectiveness::allocation;
+use crate::error::{finite, positive, ModelError};
+use crate::names::{named_impls, Named};
+use crate::propeller::Propeller;
+use crate::trim::rpm_for_static_thrust;
+use crate::vehicle::{Environment, Vehicle};
 
 /// A sequence's shape.
 #[derive(Clone, Copy, Debug, PartialEq)]

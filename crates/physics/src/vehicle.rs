@@ -2,9 +2,9 @@
 
 use glam::DVec3;
 
-use crate::physics::error::{finite, positive, ModelError};
-use crate::physics::names::{named_impls, Named};
-use crate::physics::propeller::Propeller;
+use crate::error::{finite, positive, ModelError};
+use crate::names::{named_impls, Named};
+use crate::propeller::Propeller;
 
 /// Spin direction seen from above (looking down the body z axis).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -5,7 +5,7 @@
 //! A batch is a list of ordinary [`Simulator`]s. Each step, every lane's
 //! inputs are held by its simulator as [`Simulator::step`] holds them; then
 //! the four RK4 stages run for a group of lanes at once through
-//! [`crate::physics::kernel`] (the same functions, and so the same
+//! [`crate::kernel`] (the same functions, and so the same
 //! operations in the same order, as the one-vehicle step) on copies of each
 //! lane's fused motor map. A lane whose map is stale (a speed or a table
 //! piece changed), whose J left its piece, or whose map does not apply
@@ -15,11 +15,11 @@
 //! divergence checks). So a lane's states, motor speeds and errors are its
 //! simulator's, bit for bit (tests/physics/batch.rs).
 
-use crate::physics::dynamics::State;
-use crate::physics::error::ModelError;
-use crate::physics::kernel::{self, Body, KDeriv, KState, MotorMap, MotorSum};
-use crate::physics::lanes::{Lane, Lanes, Q4, V3};
-use crate::physics::sim::{Inputs, Simulator};
+use crate::dynamics::State;
+use crate::error::ModelError;
+use crate::kernel::{self, Body, KDeriv, KState, MotorMap, MotorSum};
+use crate::lanes::{Lane, Lanes, Q4, V3};
+use crate::sim::{Inputs, Simulator};
 
 /// Vehicles stepped side by side (four f64: one AVX2 register, two SSE2 or
 /// wasm SIMD registers).

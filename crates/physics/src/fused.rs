@@ -19,10 +19,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::DVec3;
 
-use crate::physics::dynamics::{Held, Model, MotorOutput, PropModel, Wrench};
-use crate::physics::kernel::{self, MotorMap, MotorSum};
-use crate::physics::lanes::V3;
-use crate::physics::propeller::{Coefficients, LinearSegment};
+use crate::dynamics::{Held, Model, MotorOutput, PropModel, Wrench};
+use crate::kernel::{self, MotorMap, MotorSum};
+use crate::lanes::V3;
+use crate::propeller::{Coefficients, LinearSegment};
 
 /// Where the next map's [`FusedMotors::id`] comes from.
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);

@@ -6,7 +6,7 @@ use std::ops::{Index, IndexMut};
 use glam::DVec3;
 use serde::Serialize;
 
-use crate::physics::names::{named_impls, Named};
+use crate::names::{named_impls, Named};
 
 /// A body axis: roll about x, pitch about y, yaw about z.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

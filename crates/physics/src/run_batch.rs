@@ -1,11 +1,11 @@
 //! Many scenarios flown side by side ([`Scenario::run_batch`]): each run's
 //! records and outcome are those [`Scenario::run`] gives it, bit for bit.
 
-use crate::physics::batch::BatchSimulator;
-use crate::physics::dynamics::State;
-use crate::physics::error::ModelError;
-use crate::physics::run::{Flight, RunOutcome, Scenario};
-use crate::physics::sim::{Inputs, StepRecord};
+use crate::batch::BatchSimulator;
+use crate::dynamics::State;
+use crate::error::ModelError;
+use crate::run::{Flight, RunOutcome, Scenario};
+use crate::sim::{Inputs, StepRecord};
 
 impl Scenario {
     /// Flies `scenarios` together in a [`BatchSimulator`], handing run `i`'s
