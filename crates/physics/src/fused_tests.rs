@@ -27,6 +27,21 @@ impl Rng {
     fn vec(&mut self, r: f64) -> DVec3 {
         DVec3::new(self.next(-r, r), self.next(-r, r), self.next(-r, r))
     }
+
+    /// Motor speeds, rpm, in the tables' range.
+    fn speeds(&mut self, n: usize) -> Vec<f64> {
+        (0..n).map(|_| self.next(2000.0, 10_000.0)).collect()
+    }
+
+    /// A state somewhere, moving, turning and rotating.
+    fn state(&mut self) -> State {
+        State {
+            position_nav_m: self.vec(10.0),
+            velocity_nav_m_s: self.vec(5.0),
+            nav_from_body: DQuat::from_scaled_axis(self.vec(1.0)),
+            rate_body_rad_s: self.vec(3.0),
+        }
+    }
 }
 
 /// A made-up table: three rpm blocks, rows of different J grids (the middle
@@ -189,15 +204,8 @@ fn a_step_by_the_fused_map_stays_with_the_reference_derivative() {
     for v in vehicles() {
         let model = Model::new(&v, &env);
         for _ in 0..200 {
-            let rpm: Vec<f64> = (0..v.motors.len())
-                .map(|_| rng.next(2000.0, 10_000.0))
-                .collect();
-            let state = State {
-                position_nav_m: rng.vec(10.0),
-                velocity_nav_m_s: rng.vec(5.0),
-                nav_from_body: DQuat::from_scaled_axis(rng.vec(1.0)),
-                rate_body_rad_s: rng.vec(3.0),
-            };
+            let rpm = rng.speeds(v.motors.len());
+            let state = rng.state();
             let mut held = Held::default();
             model.hold(&rpm, rng.vec(0.5), rng.vec(0.05), &mut held);
             let mut out = vec![MotorOutput::default(); v.motors.len()];
@@ -240,15 +248,8 @@ fn a_stage_quaternion_off_unit_rotates_as_its_normalised_self() {
     for v in vehicles() {
         let model = Model::new(&v, &env);
         for _ in 0..50 {
-            let rpm: Vec<f64> = (0..v.motors.len())
-                .map(|_| rng.next(2000.0, 10_000.0))
-                .collect();
-            let unit = State {
-                position_nav_m: rng.vec(10.0),
-                velocity_nav_m_s: rng.vec(5.0),
-                nav_from_body: DQuat::from_scaled_axis(rng.vec(1.0)),
-                rate_body_rad_s: rng.vec(3.0),
-            };
+            let rpm = rng.speeds(v.motors.len());
+            let unit = rng.state();
             let mut held = Held::default();
             model.hold(&rpm, DVec3::ZERO, DVec3::ZERO, &mut held);
             let mut out = vec![MotorOutput::default(); v.motors.len()];
