@@ -8,8 +8,7 @@
 use glam::DVec3;
 
 use crate::dynamics::{Deriv, Held, Model, MotorOutput, Outputs, Quiet, Sink, State, Wrench};
-use crate::kernel::Rotation;
-use crate::kernel::{self, Body, KDeriv, KState};
+use crate::kernel::{self, Body, KDeriv, KState, Rotation};
 use crate::lanes::V3;
 
 impl Model {

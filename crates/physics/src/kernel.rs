@@ -219,10 +219,9 @@ impl<T: Lane> Rotation<T> {
     /// `body_from_nav` of the stage quaternion `nav_from_body`.
     #[inline(always)]
     pub fn body_from_nav(nav_from_body: Q4<T>) -> Self {
-        let q = nav_from_body;
-        let n2 = (q.x * q.x) + (q.y * q.y) + (q.z * q.z) + (q.w * q.w);
+        let n2 = nav_from_body.norm2();
         Self {
-            body_from_nav_scaled: M3::from_quat_homogeneous(q, n2).transpose(),
+            body_from_nav_scaled: M3::from_quat_homogeneous(nav_from_body, n2).transpose(),
             inv_norm2: T::splat(1.0).div(n2),
         }
     }

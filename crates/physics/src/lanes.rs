@@ -315,8 +315,12 @@ impl<T: Lane> Q4<T> {
     /// glam's `DQuat::normalize`: `q * (1 / sqrt(q . q))`.
     #[inline(always)]
     pub fn normalize(self) -> Self {
-        let dot = (self.x * self.x) + (self.y * self.y) + (self.z * self.z) + (self.w * self.w);
-        self.scale(T::splat(1.0).div(dot.sqrt()))
+        self.scale(T::splat(1.0).div(self.norm2().sqrt()))
+    }
+    /// `q . q`, glam's `length_squared` (in its order).
+    #[inline(always)]
+    pub fn norm2(self) -> T {
+        (self.x * self.x) + (self.y * self.y) + (self.z * self.z) + (self.w * self.w)
     }
 }
 
@@ -365,19 +369,15 @@ impl<T: Lane> M3<T> {
     #[inline(always)]
     #[cfg(test)]
     pub fn from_quat(q: Q4<T>) -> Self {
-        Self::from_quat_with_one(q, T::splat(1.0))
+        Self::from_quat_homogeneous(q, T::splat(1.0))
     }
-    /// `|q|^2` times the rotation of `q / |q|`, for any `q`: glam's formula
-    /// with its 1 replaced by `|q|^2` (every entry a quadratic form in q).
-    /// Divided by `|q|^2` it rotates as the normalised quaternion, without
-    /// a square root, and the division can wait for the product
-    /// ([`Rotation`]).
+    /// `|q|^2` times the rotation of `q / |q|`, for any `q` (`norm2` is
+    /// `|q|^2`): glam's formula with its 1 replaced by `|q|^2` (every entry
+    /// a quadratic form in q). Divided by `|q|^2` it rotates as the
+    /// normalised quaternion, without a square root, and the division can
+    /// wait for the product ([`Rotation`](crate::kernel::Rotation)).
     #[inline(always)]
     pub fn from_quat_homogeneous(q: Q4<T>, norm2: T) -> Self {
-        Self::from_quat_with_one(q, norm2)
-    }
-    #[inline(always)]
-    fn from_quat_with_one(q: Q4<T>, one: T) -> Self {
         let x2 = q.x + q.x;
         let y2 = q.y + q.y;
         let z2 = q.z + q.z;
@@ -391,9 +391,9 @@ impl<T: Lane> M3<T> {
         let wy = q.w * y2;
         let wz = q.w * z2;
         Self {
-            x_axis: V3::new(one - (yy + zz), xy + wz, xz - wy),
-            y_axis: V3::new(xy - wz, one - (xx + zz), yz + wx),
-            z_axis: V3::new(xz + wy, yz - wx, one - (xx + yy)),
+            x_axis: V3::new(norm2 - (yy + zz), xy + wz, xz - wy),
+            y_axis: V3::new(xy - wz, norm2 - (xx + zz), yz + wx),
+            z_axis: V3::new(xz + wy, yz - wx, norm2 - (xx + yy)),
         }
     }
     #[inline(always)]
