@@ -348,7 +348,7 @@ pub struct Example {
 pub fn example() -> Result<Example, ModelError> {
     use crate::physics::control::{Controller, Gains, Setpoint};
     use crate::physics::presets::Preset;
-    use crate::physics::run::{BaseRpm, RunSpec};
+    use crate::physics::run::RunSpec;
     let vehicle = Preset::VTail.vehicle(&crate::formats::propeller_csv::apc_9x45mr());
     let env = crate::physics::Environment::default();
     let rho = env.air_density_kg_m3;
@@ -367,16 +367,7 @@ pub fn example() -> Result<Example, ModelError> {
         environment: env,
         initial: State::default(),
         controller: None,
-        run: RunSpec {
-            duration_s: 6.0,
-            dt_s: 0.001,
-            base_rpm: BaseRpm::Trim,
-            steps: vec![],
-            disturbances: vec![],
-            setpoints: vec![],
-            sequences: vec![],
-            failures: vec![],
-        },
+        run: RunSpec::hover(6.0),
     };
     let fly = |truth: &Corrections| -> Result<FlightLog, ModelError> {
         let real = truth.apply_to_vehicle(&vehicle);

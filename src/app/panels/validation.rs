@@ -88,7 +88,7 @@ impl ValidationPanel {
 
     /// Replays the loaded log through the current vehicle (studies::replay).
     pub fn run(&mut self, live: &LiveSim) {
-        use crate::physics::run::{BaseRpm, RunSpec, Scenario};
+        use crate::physics::run::{RunSpec, Scenario};
         use crate::studies::replay::{self, Corrections};
         let v = &*self;
         let Some((_, log)) = &v.log else {
@@ -105,14 +105,8 @@ impl ValidationPanel {
             initial: crate::physics::State::default(),
             controller: None,
             run: RunSpec {
-                duration_s: 1.0,
                 dt_s: crate::app::live::DT_S,
-                base_rpm: BaseRpm::Trim,
-                steps: vec![],
-                disturbances: vec![],
-                setpoints: vec![],
-                sequences: vec![],
-                failures: vec![],
+                ..RunSpec::hover(1.0)
             },
         };
         let corrections = Corrections {
