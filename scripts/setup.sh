@@ -11,8 +11,16 @@ need=()
 for p in chromium chromium-driver mesa-vulkan-drivers libvulkan1 libegl1 libegl1-mesa libgl1-mesa-dri lld; do
   dpkg -s "$p" >/dev/null 2>&1 || need+=("$p")
 done
-# The wasm target: rustup's where installed, else Debian's rustc-web with std sources.
-if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
+# The wasm target: rustup's (installed here when rustup can fetch it: the same
+# compiler as the native build, and the one the README's browser figures were
+# taken with), else Debian's rustc-web with std sources (an older compiler:
+# the page's physics runs about half as fast).
+has_wasm_target() { rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; }
+if command -v rustup >/dev/null 2>&1 && ! has_wasm_target; then
+  echo "setup: rustup target add wasm32-unknown-unknown"
+  timeout 180 rustup target add wasm32-unknown-unknown >/dev/null 2>&1 || true
+fi
+if ! has_wasm_target; then
   for p in rustc-web cargo-web rust-web-src; do
     dpkg -s "$p" >/dev/null 2>&1 || need+=("$p")
   done

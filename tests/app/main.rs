@@ -8,12 +8,16 @@ mod gpu;
 
 #[cfg(not(target_arch = "wasm32"))]
 mod app_ui;
+#[cfg(not(target_arch = "wasm32"))]
+mod egui_shader;
 mod first_use;
 mod fonts;
 mod frame_stats;
 mod geometry;
 mod lessons;
 mod live_sim;
+#[cfg(not(target_arch = "wasm32"))]
+mod overdraw;
 #[cfg(not(target_arch = "wasm32"))]
 mod panel_fit;
 #[cfg(not(target_arch = "wasm32"))]

@@ -260,17 +260,17 @@ impl<'a> TimePlot<'a> {
         self
     }
 
-    /// One line's points: every `stride`-th sample's value `k` against time.
-    fn series(&self, samples: &VecDeque<Sample>, stride: usize, k: usize) -> Vec<[f64; 2]> {
+    /// One line's points: value `k` of every sample against time (angles
+    /// unwrapped first), decimated to `buckets` lows and highs.
+    fn series(&self, samples: &VecDeque<Sample>, buckets: usize, k: usize) -> Vec<[f64; 2]> {
         let mut points: Vec<[f64; 2]> = samples
             .iter()
-            .step_by(stride)
             .map(|s| [s.t_s, (self.value)(s, k)])
             .collect();
         if self.angles {
             unwrap_deg(&mut points);
         }
-        points
+        super::plot_lines::min_max(&points, buckets)
     }
 
     /// The legend row (a toggle per line and per compared configuration, the
@@ -355,16 +355,15 @@ impl<'a> TimePlot<'a> {
         });
         let height =
             (row_h - legend.response.rect.height() - ui.spacing().item_spacing.y).max(50.0);
-        // At most about 400 points a line: one per pixel or more for a plot a third of the
-        // window wide, and half the tessellation of 800 (the frame budget on software GL).
-        let stride = history.len().div_ceil(400).max(1);
+        // About one point every two pixel columns, keeping every peak.
+        let buckets = super::plot_lines::buckets_for(ui.available_width() - 28.0);
         let mut lines: Vec<DrawnLine> = Vec::new();
         for (k, name) in self.names.iter().enumerate() {
             if !choices.hidden.contains(&key(name)) {
                 let colour = PLOT_COLOURS[k % PLOT_COLOURS.len()];
                 lines.push((
                     name.clone(),
-                    self.series(history, stride, k),
+                    self.series(history, buckets, k),
                     colour,
                     LineStyle::Solid,
                     true,
@@ -374,7 +373,7 @@ impl<'a> TimePlot<'a> {
                 if !choices.hidden.contains(&key(g.label)) {
                     lines.push((
                         format!("{} {name}", g.label),
-                        self.series(g.history, stride, k),
+                        self.series(g.history, buckets, k),
                         ghost_colour(i),
                         ghost_style(k),
                         !g.stopped,

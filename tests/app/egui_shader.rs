@@ -1,0 +1,202 @@
+//! egui's fragment shader as Tiltlab's patched egui-wgpu compiles it
+//! (vendor/egui-wgpu/PATCH.md): without kittest's predictable filtering the
+//! shader has only the hardware sample (no uniform branch into four
+//! `textureLoad`s, which software rasterisers run for every fragment), it
+//! validates, and it draws what egui's own shader draws.
+
+use eframe::egui_wgpu::{self, wgpu, RendererOptions, ScreenDescriptor};
+
+use crate::gpu;
+
+fn validate(src: &str) {
+    let module =
+        naga::front::wgsl::parse_str(src).unwrap_or_else(|e| panic!("{}", e.emit_to_string(src)));
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .unwrap();
+}
+
+#[test]
+fn the_app_shader_samples_with_the_hardware_only() {
+    let app = egui_wgpu::shader_source(&RendererOptions::default());
+    let kittest = egui_wgpu::shader_source(&RendererOptions::PREDICTABLE);
+    validate(&app);
+    validate(&kittest);
+    assert!(!app.contains("textureLoad"), "{app}");
+    assert!(
+        kittest.contains("textureLoad"),
+        "kittest keeps egui's own shader"
+    );
+    // Only the sampling function differs: both entry points and the dithering stay.
+    for s in [
+        "fn fs_main_linear_framebuffer",
+        "fn fs_main_gamma_framebuffer",
+        "dither_interleaved(",
+        "textureSample(r_tex_color",
+    ] {
+        assert!(app.contains(s), "{s}");
+    }
+    assert!(app.len() < kittest.len());
+}
+
+/// A frame with text, filled and stroked shapes and a linearly filtered
+/// image drawn at a fractional scale, through a renderer with `options`.
+fn draw(options: RendererOptions) -> gpu::Image {
+    let (device, queue, _) = gpu::device();
+    let ctx = egui::Context::default();
+    let (w, h) = (320_u32, 200_u32);
+    let input = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(w as f32, h as f32),
+        )),
+        ..Default::default()
+    };
+    let image = egui::ColorImage::new(
+        [8, 8],
+        (0..64_u8)
+            .map(|i| egui::Color32::from_gray(i * 4))
+            .collect(),
+    );
+    let mut texture = None;
+    let out = ctx.run_ui(input, |ui| {
+        let tex = texture.get_or_insert_with(|| {
+            ui.ctx()
+                .load_texture("ramp", image.clone(), egui::TextureOptions::LINEAR)
+        });
+        ui.heading("Tilt the motors");
+        ui.label("M1 βx° 12.5, thrust 3.21 N");
+        ui.add(egui::Image::new((tex.id(), egui::vec2(97.0, 61.0))));
+        ui.painter().circle_filled(
+            egui::pos2(250.0, 60.0),
+            23.5,
+            egui::Color32::from_rgb(200, 120, 40),
+        );
+        ui.painter().line_segment(
+            [egui::pos2(200.0, 150.0), egui::pos2(310.0, 190.0)],
+            egui::Stroke::new(1.5, egui::Color32::LIGHT_BLUE),
+        );
+    });
+    let mut out = out;
+    let prims = ctx.tessellate(std::mem::take(&mut out.shapes), out.pixels_per_point);
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let mut renderer = egui_wgpu::Renderer::new(&device, format, options);
+    for (id, deltas) in &out.textures_delta.set {
+        for delta in deltas {
+            renderer.update_texture(&device, &queue, *id, delta);
+        }
+    }
+    out.textures_delta.clear();
+    let screen = ScreenDescriptor {
+        size_in_pixels: [w, h],
+        pixels_per_point: out.pixels_per_point,
+    };
+    let size = wgpu::Extent3d {
+        width: w,
+        height: h,
+        depth_or_array_layers: 1,
+    };
+    let target = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("egui shader test"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+    let row = (w * 4).div_ceil(256) * 256;
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: u64::from(row * h),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    let extra = renderer.update_buffers(&device, &queue, &mut encoder, &prims, &screen);
+    assert!(extra.is_empty());
+    {
+        let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: None,
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(gpu::BACKGROUND),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            ..Default::default()
+        });
+        renderer.render(&mut pass.forget_lifetime(), &prims, &screen);
+    }
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture: &target,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row),
+                rows_per_image: Some(h),
+            },
+        },
+        size,
+    );
+    queue.submit([encoder.finish()]);
+    let slice = readback.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |_| {});
+    device
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: Some(std::time::Duration::from_secs(60)),
+        })
+        .unwrap();
+    let data = slice.get_mapped_range().unwrap();
+    let rgba = (0..h as usize)
+        .flat_map(|y| data[y * row as usize..][..(w * 4) as usize].to_vec())
+        .collect();
+    gpu::Image {
+        width: w,
+        height: h,
+        rgba,
+    }
+}
+
+#[test]
+fn the_app_shader_draws_what_egui_shader_draws() {
+    let app = draw(RendererOptions {
+        dithering: false,
+        ..RendererOptions::default()
+    });
+    let kittest = draw(RendererOptions::PREDICTABLE);
+    let bg = app.px(0, 199);
+    let drawn = app
+        .rgba
+        .chunks_exact(4)
+        .filter(|p| p[..3] != bg[..3])
+        .count();
+    assert!(
+        drawn > 3000,
+        "the frame shows text, image and shapes: {drawn} pixels"
+    );
+    let (mut max, mut sum) = (0_i32, 0_i64);
+    for (a, b) in app.rgba.iter().zip(&kittest.rgba) {
+        let d = (i32::from(*a) - i32::from(*b)).abs();
+        max = max.max(d);
+        sum += i64::from(d);
+    }
+    let mean = sum as f64 / app.rgba.len() as f64;
+    // Hardware and manual bilinear filtering round differently, nothing more.
+    assert!(max <= 8 && mean < 0.05, "max {max}, mean {mean}");
+}

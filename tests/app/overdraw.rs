@@ -1,0 +1,149 @@
+//! What a frame asks a rasteriser to fill (issue 13 part 5). On a machine
+//! without a GPU (SwiftShader under headless Chromium, lavapipe natively) a
+//! frame's time is mostly the fragments egui's triangles cover, so the
+//! default window's tessellated frame is measured here: its triangles and the
+//! pixels they cover, clipped to their clip rectangles, counted once per
+//! triangle that covers them ("layers": 1.0 is every pixel of the window
+//! filled once). Deterministic, so it can hold a budget that a frame-rate
+//! benchmark cannot.
+
+use egui::epaint::{ClippedPrimitive, Primitive};
+use egui::{Pos2, Rect};
+
+use crate::app_ui::harness;
+
+/// One clip edge: how far inside it a point is, and where a segment crosses it.
+type ClipEdge = (fn(Pos2, Rect) -> f32, fn(Pos2, Pos2, Rect) -> Pos2);
+
+/// Area of the part of triangle `t` inside `clip` (Sutherland-Hodgman).
+fn clipped_area(t: [Pos2; 3], clip: Rect) -> f32 {
+    let mut poly: Vec<Pos2> = t.to_vec();
+    let edges: [ClipEdge; 4] = [
+        (|p, r| p.x - r.min.x, |a, b, r| cut_x(a, b, r.min.x)),
+        (|p, r| r.max.x - p.x, |a, b, r| cut_x(a, b, r.max.x)),
+        (|p, r| p.y - r.min.y, |a, b, r| cut_y(a, b, r.min.y)),
+        (|p, r| r.max.y - p.y, |a, b, r| cut_y(a, b, r.max.y)),
+    ];
+    for (inside, cut) in edges {
+        let mut out = Vec::with_capacity(poly.len() + 2);
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            let (ia, ib) = (inside(a, clip) >= 0.0, inside(b, clip) >= 0.0);
+            if ia {
+                out.push(a);
+            }
+            if ia != ib {
+                out.push(cut(a, b, clip));
+            }
+        }
+        poly = out;
+        if poly.len() < 3 {
+            return 0.0;
+        }
+    }
+    let mut twice = 0.0;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        twice += a.x * b.y - b.x * a.y;
+    }
+    0.5 * twice.abs()
+}
+
+fn cut_x(a: Pos2, b: Pos2, x: f32) -> Pos2 {
+    let s = (x - a.x) / (b.x - a.x);
+    egui::pos2(x, a.y + s * (b.y - a.y))
+}
+
+fn cut_y(a: Pos2, b: Pos2, y: f32) -> Pos2 {
+    let s = (y - a.y) / (b.y - a.y);
+    egui::pos2(a.x + s * (b.x - a.x), y)
+}
+
+/// One frame's load on the rasteriser, per region of the window.
+#[derive(Debug, Default)]
+pub struct Fill {
+    pub triangles: usize,
+    /// Covered area in window areas.
+    pub layers: f32,
+    /// Covered area per region (menu, side panel, view, plots), each in
+    /// that region's own areas.
+    pub region_layers: [f32; 4],
+    pub region_triangles: [usize; 4],
+    pub callbacks: usize,
+}
+
+/// The fill of the tessellated frame `prims` in a window of `size` points,
+/// split by the app's layout rectangles (CSS pixels, zoom 1).
+pub fn fill(prims: &[ClippedPrimitive], size: egui::Vec2, layout: &tiltlab::app::Layout) -> Fill {
+    let rect = |r: [f32; 4]| Rect::from_min_max(egui::pos2(r[0], r[1]), egui::pos2(r[2], r[3]));
+    let side = rect(layout.side_panel);
+    let view = rect(layout.view);
+    let plots = rect(layout.plots);
+    let menu = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(size.x, side.min.y));
+    let regions = [menu, side, view, plots];
+    let mut area = [0.0_f32; 4];
+    let mut f = Fill::default();
+    let mut total = 0.0;
+    for p in prims {
+        match &p.primitive {
+            Primitive::Mesh(mesh) => {
+                for tri in mesh.indices.chunks_exact(3) {
+                    let t = [0, 1, 2].map(|k| mesh.vertices[tri[k] as usize].pos);
+                    let a = clipped_area(t, p.clip_rect);
+                    total += a;
+                    let c = egui::pos2(
+                        (t[0].x + t[1].x + t[2].x) / 3.0,
+                        (t[0].y + t[1].y + t[2].y) / 3.0,
+                    );
+                    if let Some(k) = regions.iter().position(|r| r.contains(c)) {
+                        area[k] += a;
+                        f.region_triangles[k] += 1;
+                    }
+                    f.triangles += 1;
+                }
+            }
+            Primitive::Callback(_) => f.callbacks += 1,
+        }
+    }
+    f.layers = total / (size.x * size.y);
+    for k in 0..4 {
+        f.region_layers[k] = area[k] / regions[k].area().max(1.0);
+    }
+    f
+}
+
+#[test]
+fn the_default_frame_fills_the_window_about_once() {
+    let mut h = harness();
+    h.state_mut().help.open = false;
+    h.run_steps(4);
+    // Some flight, so the plots have their lines.
+    h.state_mut().live.step(4000);
+    h.run_steps(4);
+    let out = h.output().clone();
+    let prims = h.ctx.tessellate(out.shapes, out.pixels_per_point);
+    let f = fill(&prims, egui::vec2(1280.0, 800.0), &h.state().layout);
+    eprintln!("{f:?}");
+    assert_eq!(f.callbacks, 1, "the 3D view is one paint callback");
+    // Measured at 14,946 triangles (8,377 of them in the plots) and 1.34
+    // layers (the plots' region 1.79: background, grid and lines). Before the plot lines were reduced to each pixel
+    // column's extremes the plots alone tessellated to 27,997 triangles,
+    // which cost SwiftShader about 20 ms a frame; these budgets leave room
+    // for a few more widgets, not for a return to that.
+    assert!(f.triangles < 19_000, "{} triangles: {f:?}", f.triangles);
+    assert!(
+        f.region_triangles[3] < 11_000,
+        "plots: {} triangles: {f:?}",
+        f.region_triangles[3]
+    );
+    assert!(f.layers < 1.6, "{} layers: {f:?}", f.layers);
+    // No region is painted over more than about twice (a full-window
+    // layer costs SwiftShader about 16 ms).
+    for (k, l) in f.region_layers.iter().enumerate() {
+        assert!(
+            *l < 2.2,
+            "region {k} ({}) has {l} layers: {f:?}",
+            ["menu", "side", "view", "plots"][k]
+        );
+    }
+}
