@@ -6,6 +6,8 @@
 
 use eframe::egui_wgpu::{self, wgpu, RendererOptions, ScreenDescriptor};
 
+use tiltlab::app::view::render::read_back_rgba;
+
 use crate::gpu;
 
 fn validate(src: &str) {
@@ -110,13 +112,6 @@ fn draw(options: RendererOptions) -> gpu::Image {
         view_formats: &[],
     });
     let view = target.create_view(&Default::default());
-    let row = (w * 4).div_ceil(256) * 256;
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: None,
-        size: u64::from(row * h),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
     let mut encoder = device.create_command_encoder(&Default::default());
     let extra = renderer.update_buffers(&device, &queue, &mut encoder, &prims, &screen);
     assert!(extra.is_empty());
@@ -136,36 +131,7 @@ fn draw(options: RendererOptions) -> gpu::Image {
         });
         renderer.render(&mut pass.forget_lifetime(), &prims, &screen);
     }
-    encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo {
-            texture: &target,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
-        },
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(row),
-                rows_per_image: Some(h),
-            },
-        },
-        size,
-    );
-    queue.submit([encoder.finish()]);
-    let slice = readback.slice(..);
-    slice.map_async(wgpu::MapMode::Read, |_| {});
-    device
-        .poll(wgpu::PollType::Wait {
-            submission_index: None,
-            timeout: Some(std::time::Duration::from_secs(60)),
-        })
-        .unwrap();
-    let data = slice.get_mapped_range().unwrap();
-    let rgba = (0..h as usize)
-        .flat_map(|y| data[y * row as usize..][..(w * 4) as usize].to_vec())
-        .collect();
+    let rgba = read_back_rgba(&device, &queue, encoder, &target).unwrap();
     gpu::Image {
         width: w,
         height: h,

@@ -276,13 +276,6 @@ pub fn render_offscreen(
     });
     let view = target.create_view(&Default::default());
     let depth_view = depth.create_view(&Default::default());
-    let padded_row = (width * 4).div_ceil(256) * 256;
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("tiltlab readback"),
-        size: (padded_row * height) as u64,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
     let mut encoder = device.create_command_encoder(&Default::default());
     {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -308,9 +301,32 @@ pub fn render_offscreen(
         });
         renderer.paint(&mut pass);
     }
+    read_back_rgba(device, queue, encoder, &target)
+}
+
+/// Submits `encoder` with a copy of `target` (an RGBA8 texture with
+/// `COPY_SRC`) after its work, waits for the GPU and returns the texture's
+/// pixels, rows top to bottom, without wgpu's row padding.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn read_back_rgba(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    mut encoder: wgpu::CommandEncoder,
+    target: &wgpu::Texture,
+) -> Result<Vec<u8>, AppError> {
+    let size = target.size();
+    let (width, height) = (size.width, size.height);
+    let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+        * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("tiltlab readback"),
+        size: u64::from(padded_row) * u64::from(height),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
-            texture: &target,
+            texture: target,
             mip_level: 0,
             origin: wgpu::Origin3d::ZERO,
             aspect: wgpu::TextureAspect::All,
