@@ -6,7 +6,7 @@
 
 use eframe::egui_wgpu::{self, wgpu, RendererOptions, ScreenDescriptor};
 
-use tiltlab::app::view::render::read_back_rgba;
+use tiltlab::app::view::render::{read_back_rgba, readable_target};
 
 use crate::gpu;
 
@@ -101,16 +101,7 @@ fn draw(options: RendererOptions) -> gpu::Image {
         height: h,
         depth_or_array_layers: 1,
     };
-    let target = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("egui shader test"),
-        size,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let target = readable_target(&device, "egui shader test", size, format);
     let view = target.create_view(&Default::default());
     let mut encoder = device.create_command_encoder(&Default::default());
     let extra = renderer.update_buffers(&device, &queue, &mut encoder, &prims, &screen);

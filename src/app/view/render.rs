@@ -254,16 +254,7 @@ pub fn render_offscreen(
         height,
         depth_or_array_layers: 1,
     };
-    let target = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("tiltlab offscreen"),
-        size,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let target = readable_target(device, "tiltlab offscreen", size, format);
     let depth = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("tiltlab offscreen depth"),
         size,
@@ -302,6 +293,26 @@ pub fn render_offscreen(
         renderer.paint(&mut pass);
     }
     read_back_rgba(device, queue, encoder, &target)
+}
+
+/// A 2D texture to render into and read back with [`read_back_rgba`].
+#[cfg(not(target_arch = "wasm32"))]
+pub fn readable_target(
+    device: &wgpu::Device,
+    label: &str,
+    size: wgpu::Extent3d,
+    format: wgpu::TextureFormat,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
 }
 
 /// Submits `encoder` with a copy of `target` (an RGBA8 texture with
