@@ -37,11 +37,11 @@ pub fn min_max(points: &[[f64; 2]], buckets: usize) -> Vec<[f64; 2]> {
     let span_s = points[n - 1][0] - points[0][0];
     // The bucket of point `i`: its time over the bucket width, or (times that
     // do not span a positive finite interval) equal counts of samples.
-    let bucket: Box<dyn Fn(usize) -> i64> = if span_s.is_finite() && span_s > 0.0 {
-        let width_s = (span_s / buckets as f64).log2().ceil().exp2();
-        Box::new(move |i| (points[i][0] / width_s).floor() as i64)
-    } else {
-        Box::new(move |i| (i * buckets / n) as i64)
+    let width_s = (span_s.is_finite() && span_s > 0.0)
+        .then(|| (span_s / buckets as f64).log2().ceil().exp2());
+    let bucket = |i: usize| match width_s {
+        Some(w) => (points[i][0] / w).floor() as i64,
+        None => (i * buckets / n) as i64,
     };
     let mut out = Vec::with_capacity(2 * buckets + 5);
     out.push(points[0]);
