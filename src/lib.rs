@@ -13,6 +13,7 @@
 pub mod formats;
 /// The flight-model core: the `tiltlab-physics` crate (crates/physics).
 pub use tiltlab_physics as physics;
+pub mod plot_lines;
 pub mod studies;
 
 #[cfg(feature = "viewer")]

@@ -182,6 +182,10 @@ fn airspeed_series(records: &[StepRecord]) -> Vec<Series<'static>> {
         .collect()
 }
 
+/// Buckets a figure's line is decimated to ([`tiltlab::plot_lines::min_max`]:
+/// two points each).
+const FIGURE_BUCKETS: usize = 750;
+
 /// Draws stacked panels of line series into one SVG.
 pub(super) fn draw(
     path: &Path,
@@ -200,8 +204,11 @@ pub(super) fn draw(
         let series: Vec<Series<'_>> = series
             .iter()
             .map(|(n, pts, c)| {
-                let stride = pts.len().div_ceil(1500).max(1);
-                (n.clone(), pts.iter().step_by(stride).copied().collect(), *c)
+                // At most about 1,500 points a line (the panel is 900 px
+                // wide), each bucket's low and high kept, so no peak is lost.
+                let pts: Vec<[f64; 2]> = pts.iter().map(|&(t, y)| [t, y]).collect();
+                let kept = tiltlab::plot_lines::min_max(&pts, FIGURE_BUCKETS);
+                (n.clone(), kept.iter().map(|p| (p[0], p[1])).collect(), *c)
             })
             .collect();
         let series = &series;

@@ -295,3 +295,70 @@ fn a_batch_of_runs_gives_each_run_its_own_records_and_outcome() {
         assert!(outcomes[n - 1].is_err());
     }
 }
+
+/// A simulator keeps its held speeds while the commands stay bit for bit
+/// the same: the same states, speeds and outputs as one that finds them
+/// again every step (changing its environment to the same one clears what
+/// it held), through changing commands, a -0 after a 0, missing commands,
+/// a failed and a stuck motor, motor lag and a reset.
+#[test]
+fn held_speeds_are_kept_only_while_the_commands_stay_the_same() {
+    let apc = apc_9x45mr();
+    let env = Environment::default();
+    let mut v = Preset::VTail.vehicle(&apc);
+    v.motors[2].state = tiltlab::physics::MotorState::Stuck { rpm: 5500.0 };
+    let rpm = trim(&Preset::VTail.vehicle(&apc), &env).unwrap().rpm;
+    let mut lagged = v.clone();
+    lagged.options.motor_time_constant_s = 0.02;
+    for vehicle in [v.clone(), lagged] {
+        let mut kept = Simulator::new(vehicle.clone(), env, 0.001).unwrap();
+        kept.reset(State::default(), &rpm);
+        let mut fresh = kept.clone();
+        for k in 0..700u64 {
+            let mut cmd = rpm.clone();
+            match k / 50 {
+                0 | 1 => {}
+                2 => cmd[0] += 300.0,
+                3 => cmd[1] = 0.0,
+                4 => cmd[1] = -0.0,
+                5 => cmd.truncate(3),
+                6 => cmd[3] = f64::NAN,
+                _ => cmd[0] -= 250.0 * ((k / 20) % 3) as f64,
+            }
+            if k == 600 {
+                let up = State {
+                    rate_body_rad_s: DVec3::new(0.1, 0.0, -0.1),
+                    ..State::default()
+                };
+                kept.reset(up, &rpm);
+                fresh.reset(up, &rpm);
+            }
+            let ins = Inputs {
+                rpm: cmd,
+                ..Default::default()
+            };
+            fresh.set_environment(env).unwrap();
+            let a = kept.step(&ins);
+            let b = fresh.step(&ins);
+            assert_eq!(a, b, "step {k}");
+            assert_eq!(bits(kept.state()), bits(fresh.state()), "step {k}");
+            let speed_bits = |s: &Simulator| {
+                s.motor_rpm()
+                    .iter()
+                    .map(|r| r.to_bits())
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(speed_bits(&kept), speed_bits(&fresh), "step {k}");
+            assert_eq!(kept.motor_outputs(), fresh.motor_outputs(), "step {k}");
+            if vehicle.options.motor_time_constant_s == 0.0 && (k == 199 || k == 249) {
+                // Without lag a command of 0 reaches the motor as 0 and
+                // then -0 as -0 (equal as numbers, not as bits).
+                assert_eq!(kept.motor_rpm()[1].is_sign_negative(), k == 249);
+            }
+            if a.is_err() {
+                kept.reset(State::default(), &rpm);
+                fresh.reset(State::default(), &rpm);
+            }
+        }
+    }
+}

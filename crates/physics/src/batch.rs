@@ -135,19 +135,19 @@ impl BatchSimulator {
             if !live.iter().any(|l| *l) {
                 continue;
             }
-            let results = self.arch.dispatch(GroupStep {
+            let failed = self.arch.dispatch(GroupStep {
                 group: g,
                 sims: &mut self.sims[range.clone()],
                 live,
                 inputs: &inputs[range.clone()],
                 want,
+                stopped: &mut self.stopped[range.clone()],
             });
-            for (l, r) in results.into_iter().enumerate() {
-                if let Some(Err(e)) = r {
-                    self.stopped[g.first + l] = Some(e);
-                    newly.push(g.first + l);
-                }
-            }
+            newly.extend(
+                (0..LANES)
+                    .filter(|l| failed & (1 << l) != 0)
+                    .map(|l| g.first + l),
+            );
         }
         newly
     }
@@ -162,15 +162,18 @@ struct GroupStep<'a> {
     live: [bool; LANES],
     inputs: &'a [Inputs],
     want: [bool; LANES],
+    /// The group's lanes' entries of [`BatchSimulator::stopped`].
+    stopped: &'a mut [Option<ModelError>],
 }
 
 impl pulp::WithSimd for GroupStep<'_> {
-    type Output = [Option<Result<(), ModelError>>; LANES];
+    /// Bit `l` set: lane `l` stopped on this step.
+    type Output = u8;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
         self.group
-            .step(self.sims, self.live, self.inputs, self.want)
+            .step(self.sims, self.live, self.inputs, self.want, self.stopped)
     }
 }
 
@@ -211,7 +214,10 @@ impl Group {
         }
     }
 
-    /// One step of this group's live lanes; each lane's result, `None` for a lane not stepped.
+    /// One step of this group's live lanes; a lane that stops gets its
+    /// error in `stopped` and its bit set in the mask returned. (Errors are
+    /// not returned per lane: an array of them is large, and copying it out
+    /// cost more than a sixth of a step.)
     #[inline(always)]
     fn step(
         &mut self,
@@ -219,7 +225,8 @@ impl Group {
         live: [bool; LANES],
         inputs: &[Inputs],
         want_outputs: [bool; LANES],
-    ) -> [Option<Result<(), ModelError>>; LANES] {
+        stopped: &mut [Option<ModelError>],
+    ) -> u8 {
         let mut s0 = splat_state(&State::default());
         let mut dist_force = V3::new(L::splat(0.0), L::splat(0.0), L::splat(0.0));
         let mut dist_torque = dist_force;
@@ -236,21 +243,55 @@ impl Group {
         }
         let dist = (dist_force, dist_torque);
         let half = dt * L::splat(0.5);
-        let k1 = self.stage(sims, &s0, &dist, Some(want_outputs), live);
-        let k2 = self.stage(sims, &kernel::advanced(&s0, &k1, half), &dist, None, live);
-        let k3 = self.stage(sims, &kernel::advanced(&s0, &k2, half), &dist, None, live);
-        let k4 = self.stage(sims, &kernel::advanced(&s0, &k3, dt), &dist, None, live);
+        let mut holds = self.copies_hold(sims, live);
+        let k1 = self.stage(sims, &s0, &dist, Some(want_outputs), &mut holds);
+        // Stages 2 to 4, each at s0 advanced along the stage before it (a
+        // loop, not a closure: a closure would not share the SIMD target
+        // features pulp compiles this function with, were it not inlined).
+        let mut k = [k1; 4];
+        for (i, h) in [half, half, dt].into_iter().enumerate() {
+            let at = kernel::advanced(&s0, &k[i], h);
+            k[i + 1] = self.stage(sims, &at, &dist, None, &mut holds);
+        }
         let sixth = dt.div(L::splat(6.0));
-        let s = kernel::rk4_sum(&s0, &[k1, k2, k3, k4], sixth);
+        let s = kernel::rk4_sum(&s0, &k, sixth);
+        let ok = kernel::within_limits(&s);
+        let mut failed = 0;
+        for (l, (sim, stop)) in sims.iter_mut().zip(stopped).enumerate() {
+            if !live[l] {
+                continue;
+            }
+            sim.advance_to(State::from(lane_state(&s, l)), &inputs[l]);
+            // A lane that passed side by side passes its own check (see
+            // `within_limits`); any other runs it, for its message.
+            if ok[l] == 0 {
+                if let Err(e) = sim.check() {
+                    *stop = Some(e);
+                    failed |= 1 << l;
+                }
+            }
+        }
+        failed
+    }
+
+    /// Per lane: `None` if not live, else whether its copy of its
+    /// simulator's fused map is current (the map applies, is up to date, and
+    /// is the one copied). Found once a step: only the first stage's
+    /// per-lane derivative changes a simulator's map (and then
+    /// [`Self::stage`] copies it and updates this).
+    #[inline(always)]
+    fn copies_hold(&self, sims: &[Simulator], live: [bool; LANES]) -> [Option<bool>; LANES] {
         std::array::from_fn(|l| {
-            let sim = sims.get_mut(l).filter(|_| live[l])?;
-            Some(sim.finish_step(State::from(lane_state(&s, l)), &inputs[l]))
+            let sim = sims.get(l).filter(|_| live[l])?;
+            let fused = &sim.held.fused;
+            Some(fused.usable && self.copied[l] == fused.id && sim.held.fused_current)
         })
     }
 
-    /// One RK4 stage's derivative at `s` for every live lane: side by side
-    /// where a lane's copied map holds, else by its own simulator.
-    /// `first` (the first stage) names the lanes whose outputs are wanted.
+    /// One RK4 stage's derivative at `s` for every live lane (`holds`, see
+    /// [`Self::copies_hold`]): side by side where a lane's copied map holds,
+    /// else by its own simulator. `first` (the first stage) names the lanes
+    /// whose outputs are wanted.
     #[inline(always)]
     fn stage(
         &mut self,
@@ -258,17 +299,18 @@ impl Group {
         s: &KState<L>,
         dist: &(V3<L>, V3<L>),
         first: Option<[bool; LANES]>,
-        live: [bool; LANES],
+        holds: &mut [Option<bool>; LANES],
     ) -> KDeriv<L> {
         let (body_from_nav, air) = kernel::body_air(s, self.body.wind_nav_m_s);
         let (f, m, inside) = kernel::fused_wrench(&self.sum, &self.motors, air, s.rate_body_rad_s);
         let (mut d, _) =
             kernel::rigid_body(s, &self.body, &body_from_nav, air, f + dist.0, m + dist.1);
         for (l, sim) in sims.iter_mut().enumerate() {
-            let fused = &sim.held.fused;
+            let Some(copy_holds) = holds[l] else {
+                continue;
+            };
             let wants_outputs = first.is_some_and(|w| w[l]);
-            let copy_holds = fused.usable && self.copied[l] == fused.id && sim.held.fused_current;
-            if !live[l] || (inside[l] && copy_holds && !wants_outputs) {
+            if inside[l] != 0 && copy_holds && !wants_outputs {
                 continue;
             }
             let state = State::from(lane_state(s, l));
@@ -279,13 +321,14 @@ impl Group {
                 sim.model.derivative_quiet(&state, &sim.held)
             };
             put_deriv(&mut d, l, &KDeriv::from(dl));
-            let fused = &sim.held.fused;
-            if first.is_some()
-                && sim.held.fused_current
-                && fused.usable
-                && self.copied[l] != fused.id
-            {
-                self.copy_lane(l, sim);
+            if first.is_some() {
+                let fused = &sim.held.fused;
+                if sim.held.fused_current && fused.usable && self.copied[l] != fused.id {
+                    self.copy_lane(l, sim);
+                }
+                let fused = &sim.held.fused;
+                holds[l] =
+                    Some(fused.usable && self.copied[l] == fused.id && sim.held.fused_current);
             }
         }
         d

@@ -204,6 +204,31 @@ pub(crate) fn rk4_sum<T: Lane>(s0: &KState<T>, k: &[KDeriv<T>; 4], sixth: T) -> 
     }
 }
 
+/// Yes where a state is certainly finite and inside the divergence limits
+/// ([`crate::sim::limits`]), so that [`crate::sim::Simulator`]'s check
+/// passes there: the squared position, speed and rate as its check finds
+/// them (a non-finite component makes them infinite or NaN, and NaN
+/// compares as no) and a finite attitude (each component within +-f64::MAX).
+/// A no is not a failure: the caller runs the full check for that lane.
+#[inline(always)]
+pub(crate) fn within_limits<T: Lane>(s: &KState<T>) -> T::Mask {
+    use crate::sim::limits;
+    let below = |x: T, limit: f64| x.within(T::splat(f64::NEG_INFINITY), T::splat(limit * limit));
+    let position = below(s.position_nav_m.dot(s.position_nav_m), limits::POSITION_M);
+    let speed = below(
+        s.velocity_nav_m_s.dot(s.velocity_nav_m_s),
+        limits::SPEED_M_S,
+    );
+    let rate = below(s.rate_body_rad_s.dot(s.rate_body_rad_s), limits::RATE_RAD_S);
+    let q = s.nav_from_body;
+    let finite = |x: T| x.within(T::splat(-f64::MAX), T::splat(f64::MAX));
+    let attitude = T::and(
+        T::and(finite(q.x), finite(q.y)),
+        T::and(finite(q.z), finite(q.w)),
+    );
+    T::and(T::and(position, speed), T::and(rate, attitude))
+}
+
 /// The rotation `body_from_nav` of an RK4 stage's quaternion q, which is
 /// not unit (MODEL.md: rotate with the normalised stage quaternion): the
 /// homogeneous matrix `|q|^2 R(q / |q|)` (transposed) and `1 / |q|^2`,
@@ -247,6 +272,88 @@ mod tests {
     use glam::{DMat3, DQuat, DVec3};
 
     use super::*;
+
+    /// `within_limits` says yes only where the simulator's own check passes,
+    /// lane by lane, and yes on ordinary states.
+    #[test]
+    fn within_limits_says_yes_only_where_the_check_passes() {
+        use crate::dynamics::State;
+        use crate::lanes::Lanes;
+        use crate::sim::limits;
+        let passes = |s: &State| {
+            s.is_finite()
+                && s.position_nav_m.length_squared() <= limits::POSITION_M * limits::POSITION_M
+                && s.velocity_nav_m_s.length_squared() <= limits::SPEED_M_S * limits::SPEED_M_S
+                && s.rate_body_rad_s.length_squared() <= limits::RATE_RAD_S * limits::RATE_RAD_S
+        };
+        let p = limits::POSITION_M;
+        let edge = (p * p / 3.0).sqrt();
+        let odd = [
+            0.0,
+            1.0,
+            -3.5,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            p,
+            p * (1.0 + 1e-15),
+            edge,
+            -edge * (1.0 + 1e-16),
+            limits::SPEED_M_S,
+            limits::RATE_RAD_S * 1.000_001,
+            1e200,
+        ];
+        let mut states = Vec::new();
+        for (i, &a) in odd.iter().enumerate() {
+            for (k, &b) in odd.iter().enumerate() {
+                let mut s = State::default();
+                match (i + k) % 4 {
+                    0 => s.position_nav_m = DVec3::new(a, b, edge),
+                    1 => s.velocity_nav_m_s = DVec3::new(b, a, 0.5 * a),
+                    2 => s.rate_body_rad_s = DVec3::new(a, 1.0, b),
+                    _ => s.nav_from_body = DQuat::from_xyzw(a, b, 0.5, 0.5),
+                }
+                states.push(s);
+            }
+        }
+        let mut yes = 0;
+        for chunk in states.chunks(4) {
+            let mut lanes = KState {
+                position_nav_m: V3::splat(DVec3::ZERO),
+                velocity_nav_m_s: V3::splat(DVec3::ZERO),
+                nav_from_body: Q4 {
+                    x: Lanes([0.0; 4]),
+                    y: Lanes([0.0; 4]),
+                    z: Lanes([0.0; 4]),
+                    w: Lanes([1.0; 4]),
+                },
+                rate_body_rad_s: V3::splat(DVec3::ZERO),
+            };
+            for (l, s) in chunk.iter().enumerate() {
+                let put = |v: &mut V3<Lanes<4>>, x: DVec3| {
+                    (v.x.0[l], v.y.0[l], v.z.0[l]) = (x.x, x.y, x.z);
+                };
+                put(&mut lanes.position_nav_m, s.position_nav_m);
+                put(&mut lanes.velocity_nav_m_s, s.velocity_nav_m_s);
+                put(&mut lanes.rate_body_rad_s, s.rate_body_rad_s);
+                let q = s.nav_from_body;
+                let a = &mut lanes.nav_from_body;
+                (a.x.0[l], a.y.0[l], a.z.0[l], a.w.0[l]) = (q.x, q.y, q.z, q.w);
+            }
+            let mask = within_limits(&lanes);
+            for (l, s) in chunk.iter().enumerate() {
+                let one = within_limits(&KState::from(*s));
+                assert_eq!(one, mask[l] != 0, "{s:?}");
+                assert_eq!(one, passes(s), "{s:?}");
+                yes += usize::from(one);
+            }
+        }
+        assert!(
+            yes > 20 && yes < states.len() - 20,
+            "{yes} of {}",
+            states.len()
+        );
+    }
 
     #[test]
     fn a_stage_rotation_is_that_of_the_normalised_quaternion() {

@@ -141,8 +141,26 @@ impl<const L: usize> Neg for Lanes<L> {
     }
 }
 
+/// All bits set where a lane's answer is yes, none where no: the pattern a
+/// SIMD comparison leaves, so that masks stay in vector registers.
+#[inline(always)]
+fn mask_of(yes: bool) -> u64 {
+    if yes {
+        u64::MAX
+    } else {
+        0
+    }
+}
+
+/// `a` where the mask `m` is set, else `b`, by bits (a blend).
+#[inline(always)]
+fn blend(m: u64, a: f64, b: f64) -> f64 {
+    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+}
+
 impl<const L: usize> Lane for Lanes<L> {
-    type Mask = [bool; L];
+    /// Per lane, all bits set for yes, none for no (see [`mask_of`]).
+    type Mask = [u64; L];
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Self([x; L])
@@ -160,19 +178,19 @@ impl<const L: usize> Lane for Lanes<L> {
         self.map2(rhs, |a, b| a / b)
     }
     #[inline(always)]
-    fn within(self, lo: Self, hi: Self) -> [bool; L] {
-        let mut m = [false; L];
+    fn within(self, lo: Self, hi: Self) -> [u64; L] {
+        let mut m = [0; L];
         for (i, m) in m.iter_mut().enumerate() {
-            *m = (self.0[i] >= lo.0[i]) & (self.0[i] <= hi.0[i]);
+            *m = mask_of(self.0[i] >= lo.0[i]) & mask_of(self.0[i] <= hi.0[i]);
         }
         m
     }
     #[inline(always)]
-    fn all() -> [bool; L] {
-        [true; L]
+    fn all() -> [u64; L] {
+        [u64::MAX; L]
     }
     #[inline(always)]
-    fn and(a: [bool; L], b: [bool; L]) -> [bool; L] {
+    fn and(a: [u64; L], b: [u64; L]) -> [u64; L] {
         let mut m = a;
         for (m, b) in m.iter_mut().zip(b) {
             *m &= b;
@@ -180,7 +198,7 @@ impl<const L: usize> Lane for Lanes<L> {
         m
     }
     #[inline(always)]
-    fn or(a: [bool; L], b: [bool; L]) -> [bool; L] {
+    fn or(a: [u64; L], b: [u64; L]) -> [u64; L] {
         let mut m = a;
         for (m, b) in m.iter_mut().zip(b) {
             *m |= b;
@@ -188,32 +206,34 @@ impl<const L: usize> Lane for Lanes<L> {
         m
     }
     #[inline(always)]
-    fn any(m: [bool; L]) -> bool {
-        m.iter().any(|b| *b)
+    fn any(m: [u64; L]) -> bool {
+        m.iter().fold(0, |a, b| a | b) != 0
     }
     #[inline(always)]
-    fn select(m: [bool; L], a: Self, b: Self) -> Self {
+    fn select(m: [u64; L], a: Self, b: Self) -> Self {
         let mut out = b.0;
         for (i, o) in out.iter_mut().enumerate() {
-            if m[i] {
-                *o = a.0[i];
-            }
+            *o = blend(m[i], a.0[i], *o);
         }
         Self(out)
     }
+    /// [`crate::propeller::clamp_j`] lane by lane, written as two blends
+    /// (the same result: below the floor the floor, above the ceiling the
+    /// ceiling, else `self` with its sign, NaN included).
     #[inline(always)]
     fn clamp_between(self, floor: Self, ceil: Self) -> Self {
         let mut out = self.0;
         for (i, o) in out.iter_mut().enumerate() {
-            *o = crate::propeller::clamp_j(*o, floor.0[i], ceil.0[i]);
+            let (j, lo, hi) = (*o, floor.0[i], ceil.0[i]);
+            *o = blend(mask_of(j < lo), lo, blend(mask_of(j > hi), hi, j));
         }
         Self(out)
     }
     #[inline(always)]
-    fn nonzero(self) -> [bool; L] {
-        let mut m = [false; L];
+    fn nonzero(self) -> [u64; L] {
+        let mut m = [0; L];
         for (m, x) in m.iter_mut().zip(self.0) {
-            *m = x != 0.0;
+            *m = mask_of(x != 0.0);
         }
         m
     }
@@ -444,10 +464,23 @@ mod tests {
         }
         assert_eq!(
             xs.within(Lanes([0.0; 4]), Lanes([10.0; 4])),
-            [true, false, false, false]
+            [u64::MAX, 0, 0, 0]
         );
-        let c = Lanes([-0.0, 5.0, -5.0, 0.5]).clamp_between(Lanes([-1.0; 4]), Lanes([1.0; 4]));
-        assert_eq!(c.0[0].to_bits(), (-0.0f64).to_bits());
-        assert_eq!(&c.0[1..], &[1.0, -1.0, 0.5]);
+        let yes = xs.within(Lanes([-5.0; 4]), Lanes([1e301; 4]));
+        assert_eq!(yes, [u64::MAX, u64::MAX, u64::MAX, 0]);
+        assert!(Lanes::<4>::any(yes) && !Lanes::<4>::any([0; 4]));
+        let picked = Lanes::select(yes, xs, ys);
+        assert_eq!(picked.0[..3], xs.0[..3]);
+        assert_eq!(picked.0[3], 2.0);
+        // Clamping: each lane as clamp_j does it, -0 and NaN kept.
+        let js = [-0.0, 5.0, -5.0, 0.5, f64::NAN, 1.0, -1.0, f64::INFINITY];
+        for pair in js.chunks(4) {
+            let c = Lanes([pair[0], pair[1], pair[2], pair[3]])
+                .clamp_between(Lanes([-1.0; 4]), Lanes([1.0; 4]));
+            for (got, j) in c.0.iter().zip(pair) {
+                let want = crate::propeller::clamp_j(*j, -1.0, 1.0);
+                assert_eq!(got.to_bits(), want.to_bits(), "{j}");
+            }
+        }
     }
 }

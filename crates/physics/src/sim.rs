@@ -28,6 +28,9 @@ pub struct Inputs {
     pub torque_dist_body_n_m: DVec3,
 }
 
+/// Most motors whose held commands [`Simulator`] remembers (see its `hold`).
+const HELD_COMMANDS: usize = 8;
+
 /// One recorded instant: the state and each motor's output there.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepRecord {
@@ -49,6 +52,13 @@ pub struct Simulator {
     motor_rpm: Vec<f64>,
     pub(crate) held: Held,
     pub(crate) outputs: Vec<MotorOutput>,
+    /// The speed commands (rpm, as bits) that `held` was last found for, and
+    /// whether that still stands: with no motor lag the same commands give
+    /// the same speeds, so [`Self::hold`] need not look again. Kept for up
+    /// to [`HELD_COMMANDS`] motors, in place (no pointer to follow in a
+    /// batch's step); cleared by anything that changes the speeds or the model.
+    held_command_bits: [u64; HELD_COMMANDS],
+    held_command_current: bool,
 }
 
 impl Simulator {
@@ -75,6 +85,8 @@ impl Simulator {
             motor_rpm: vec![0.0; n],
             held: Held::default(),
             outputs: vec![MotorOutput::default(); n],
+            held_command_bits: [0; HELD_COMMANDS],
+            held_command_current: false,
         })
     }
 
@@ -92,6 +104,7 @@ impl Simulator {
         let n = vehicle.motors.len();
         self.model = Model::new(&vehicle, &self.env);
         self.held = Held::default();
+        self.held_command_current = false;
         self.vehicle = vehicle;
         self.motor_rpm.resize(n, 0.0);
         self.outputs.resize(n, MotorOutput::default());
@@ -103,6 +116,7 @@ impl Simulator {
         env.validate()?;
         self.model = Model::new(&self.vehicle, &env);
         self.held = Held::default();
+        self.held_command_current = false;
         self.env = env;
         Ok(())
     }
@@ -128,6 +142,7 @@ impl Simulator {
     pub fn reset(&mut self, state: State, motor_rpm: &[f64]) {
         self.state = state;
         self.step_index = 0;
+        self.held_command_current = false;
         for ((dst, src), m) in self
             .motor_rpm
             .iter_mut()
@@ -163,6 +178,21 @@ impl Simulator {
 
     pub(crate) fn hold(&mut self, inputs: &Inputs) {
         let n = self.motor_rpm.len();
+        // Set only with no motor lag (below), and cleared when the vehicle changes.
+        if self.held_command_current {
+            if let Some(rpm) = inputs.rpm.get(..n) {
+                let same = rpm
+                    .iter()
+                    .zip(&self.held_command_bits)
+                    .all(|(r, b)| r.to_bits() == *b);
+                if same {
+                    // What the full path below would do with these commands.
+                    self.held.force_dist_body_n = inputs.force_dist_body_n;
+                    self.held.torque_dist_body_n_m = inputs.torque_dist_body_n_m;
+                    return;
+                }
+            }
+        }
         if inputs.rpm.len() < n {
             // Missing commands mean a stopped motor.
             let mut rpm = inputs.rpm.clone();
@@ -189,6 +219,10 @@ impl Simulator {
             inputs.torque_dist_body_n_m,
             &mut self.held,
         );
+        for (b, r) in self.held_command_bits.iter_mut().zip(&inputs.rpm) {
+            *b = r.to_bits();
+        }
+        self.held_command_current = tau <= 0.0 && n <= HELD_COMMANDS;
     }
 
     /// Evaluates the motors at the current state under `inputs` without stepping,
@@ -227,6 +261,15 @@ impl Simulator {
     /// Ends a step at the new state `s` (from [`Self::step`], or a lane of
     /// the batched simulator): the motor lag, the step count, the checks.
     pub(crate) fn finish_step(&mut self, s: State, inputs: &Inputs) -> Result<(), ModelError> {
+        self.advance_to(s, inputs);
+        self.check()
+    }
+
+    /// [`Self::finish_step`] without the checks: the motor lag, the step
+    /// count and the new state (the batched simulator checks its lanes side
+    /// by side, [`crate::kernel::within_limits`], and calls [`Self::check`]
+    /// only for a lane that may fail).
+    pub(crate) fn advance_to(&mut self, s: State, inputs: &Inputs) {
         let dt = self.dt_s;
         // First-order motor lag, exact for a command held over the step.
         let tau = self.vehicle.options.motor_time_constant_s;
@@ -244,11 +287,10 @@ impl Simulator {
         }
         self.step_index += 1;
         self.state = s;
-        self.check()
     }
 
     /// Stops a run whose state is non-finite or past [`limits`].
-    fn check(&self) -> Result<(), ModelError> {
+    pub(crate) fn check(&self) -> Result<(), ModelError> {
         let s = &self.state;
         let t_s = self.t_s();
         let fail = |message: String| Err(ModelError::Diverged { t_s, message });

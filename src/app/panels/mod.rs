@@ -10,7 +10,6 @@ pub mod lesson;
 pub mod mixer;
 pub mod moments;
 pub mod motors;
-pub mod plot_lines;
 pub mod plots;
 pub mod propeller;
 pub mod px4;

@@ -215,6 +215,12 @@ pub fn nice_step(range: f64) -> f64 {
     k * mag
 }
 
+thread_local! {
+    /// [`TimePlot::series`]'s buffer (the UI runs on one thread).
+    static SERIES_SCRATCH: std::cell::RefCell<Vec<[f64; 2]>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
 impl<'a> TimePlot<'a> {
     fn new(
         id: &'static str,
@@ -261,16 +267,19 @@ impl<'a> TimePlot<'a> {
     }
 
     /// One line's points: value `k` of every sample against time (angles
-    /// unwrapped first), decimated to `buckets` lows and highs.
+    /// unwrapped first), decimated to `buckets` lows and highs. The whole
+    /// history (thousands of samples, for each of a dozen lines a frame) is
+    /// gathered in one buffer kept from line to line and frame to frame;
+    /// only the decimated points, a few hundred, are a new allocation.
     fn series(&self, samples: &VecDeque<Sample>, buckets: usize, k: usize) -> Vec<[f64; 2]> {
-        let mut points: Vec<[f64; 2]> = samples
-            .iter()
-            .map(|s| [s.t_s, (self.value)(s, k)])
-            .collect();
-        if self.angles {
-            unwrap_deg(&mut points);
-        }
-        super::plot_lines::min_max(&points, buckets)
+        SERIES_SCRATCH.with_borrow_mut(|points| {
+            points.clear();
+            points.extend(samples.iter().map(|s| [s.t_s, (self.value)(s, k)]));
+            if self.angles {
+                unwrap_deg(points);
+            }
+            crate::plot_lines::min_max(points, buckets)
+        })
     }
 
     /// The legend row (a toggle per line and per compared configuration, the
@@ -356,7 +365,7 @@ impl<'a> TimePlot<'a> {
         let height =
             (row_h - legend.response.rect.height() - ui.spacing().item_spacing.y).max(50.0);
         // About one point every two pixel columns, keeping every peak.
-        let buckets = super::plot_lines::buckets_for(ui.available_width() - 28.0);
+        let buckets = crate::plot_lines::buckets_for(ui.available_width() - 28.0);
         let mut lines: Vec<DrawnLine> = Vec::new();
         for (k, name) in self.names.iter().enumerate() {
             if !choices.hidden.contains(&key(name)) {

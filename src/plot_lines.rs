@@ -1,8 +1,9 @@
-//! Live plot lines decimated to the plot's width: per bucket of samples the
+//! Plot lines decimated to the plot's width: per bucket of samples the
 //! lowest and the highest value, in time order, so that a line keeps every
-//! peak a pulse makes while it costs the rasteriser a few points per pixel
-//! column at most (on software rendering each segment is four thin
-//! triangles, and the plots were most of a frame's triangles).
+//! peak a pulse makes while it costs a few points per pixel column at most.
+//! The app's live plots use it (on software rendering each segment is four
+//! thin triangles, and the plots were most of a frame's triangles), and so
+//! do the CLI's figures (`tiltlab paper`, `tiltlab replay --svg`).
 
 /// Pixel columns per bucket: each bucket gives at most two points (plus a gap
 /// marker), about one point every two columns.
