@@ -283,9 +283,15 @@ impl Group {
     fn copies_hold(&self, sims: &[Simulator], live: [bool; LANES]) -> [Option<bool>; LANES] {
         std::array::from_fn(|l| {
             let sim = sims.get(l).filter(|_| live[l])?;
-            let fused = &sim.held.fused;
-            Some(fused.usable && self.copied[l] == fused.id && sim.held.fused_current)
+            Some(self.copy_holds(l, sim))
         })
+    }
+
+    /// Whether lane `l`'s copy is of `sim`'s fused map as it stands, and the map applies.
+    #[inline(always)]
+    fn copy_holds(&self, l: usize, sim: &Simulator) -> bool {
+        let fused = &sim.held.fused;
+        fused.usable && self.copied[l] == fused.id && sim.held.fused_current
     }
 
     /// One RK4 stage's derivative at `s` for every live lane (`holds`, see
@@ -326,9 +332,7 @@ impl Group {
                 if sim.held.fused_current && fused.usable && self.copied[l] != fused.id {
                     self.copy_lane(l, sim);
                 }
-                let fused = &sim.held.fused;
-                holds[l] =
-                    Some(fused.usable && self.copied[l] == fused.id && sim.held.fused_current);
+                holds[l] = Some(self.copy_holds(l, sim));
             }
         }
         d
