@@ -80,6 +80,44 @@ test('the canvas shows the quadcopter, thrust arrows and plots', async () => {
   assert.ok(px.colours > 40, `plots and panels: only ${px.colours} colours`);
 });
 
+// The WebGL2 surface presents by drawing one triangle over the canvas
+// (vendor/wgpu-hal/PATCH.md), which flips rows with its texture coordinates:
+// a wrong coordinate shows as a picture upside down or a pixel off. egui's
+// 1-pixel lines under the menu bar and at the side panel's right edge lie
+// where the app's layout says, once each.
+test('the frame is presented upright and in place', async () => {
+  const layout = await page.evaluate(() => window.tiltlab.layout());
+  const side = layout.side_panel;
+  const png = await page.screenshot();
+  const lines = await page.evaluate(async ({ b64, side }) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const at = (x, y) => { const i = 4 * (y * c.width + x); return [d[i], d[i + 1], d[i + 2]]; };
+    const fill = at(3, 5);
+    const differs = (p) => Math.abs(p[0] - fill[0]) + Math.abs(p[1] - fill[1]) + Math.abs(p[2] - fill[2]) > 12;
+    // Column 3 (left of every widget) from top to bottom; the row through
+    // the side panel's middle from its left edge into the 3D view.
+    const rows = [];
+    for (let y = 0; y < c.height; y++) if (differs(at(3, y))) rows.push(y);
+    const y = Math.round((side[1] + side[3]) / 2);
+    let edge = null;
+    for (let x = Math.round(side[2]) - 12; x < Math.round(side[2]) + 12 && edge === null; x++) if (differs(at(x, y))) edge = x;
+    return { rows, edge, fill, height: c.height };
+  }, { b64: png.toString('base64'), side });
+  console.log('presented lines', JSON.stringify({ side, ...lines }));
+  assert.equal(lines.rows.length, 1, `one line across column 3 (the menu bar's), found rows ${JSON.stringify(lines.rows)}`);
+  // egui strokes a panel's edge half a pixel inside it: the last row (column)
+  // of the panel, at device pixel ratio 1.
+  assert.equal(lines.rows[0], Math.round(side[1]) - 1, `the menu bar's line at row ${lines.rows[0]}, its panel ends at ${side[1]}`);
+  assert.equal(lines.edge, Math.round(side[2]) - 1, `the side panel's edge line at column ${lines.edge}, the panel ends at ${side[2]}`);
+});
+
 test('getState reports time advancing and the documented fields', async () => {
   const s0 = await page.evaluate(() => window.tiltlab.getState());
   await page.waitForTimeout(700);

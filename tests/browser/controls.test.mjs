@@ -138,21 +138,48 @@ const visible = (c) => {
 // wheel does not reach (a window's hidden part, the far side of a clipped
 // row): given up at once, as after the 25 turns this used to take (a minute
 // each on software rendering; the outcome, "vanished", is the same).
+// egui smooths a wheel turn over a few frames (by time, so over more of them
+// when frames come fast), so after a turn the control is returned only once
+// it stays put from one frame to the next: a press on a panel still
+// scrolling lands beside the control it aimed at.
 async function reveal(c, find) {
   let stuck = 0;
+  let scrolled = false;
   for (let i = 0; i < 25 && stuck < 3; i++) {
-    if (visible(c)) return c;
+    if (visible(c)) {
+      if (!scrolled) return c;
+      c = await settle(c, find, `scrolling to ${describe(c)}`);
+      if (!c) return null;
+      scrolled = false;
+      if (visible(c)) return c;
+      continue;
+    }
     const [x, y] = centre(c);
     const dy = Math.max(-600, Math.min(600, y - viewport.h / 2));
     await page.mouse.move(Math.max(5, Math.min(viewport.w - 5, x)), viewport.h / 2);
     await page.mouse.wheel(0, dy);
+    scrolled = true;
     await frames(2, `scrolling to ${describe(c)}`);
     const was = c.rect;
     c = find(await controls(`scrolling to ${describe(c)}`));
     if (!c) return null;
-    stuck = c.rect && was && c.rect.every((v, k) => Math.abs(v - was[k]) < 0.5) ? stuck + 1 : 0;
+    stuck = c.rect && was && sameRect(c.rect, was) ? stuck + 1 : 0;
   }
   return visible(c) ? c : null;
+}
+
+const sameRect = (a, b) => !!a && !!b && a.every((v, k) => Math.abs(v - b[k]) < 0.5);
+
+// The control once its rect is the same in two frames running (at most 10
+// frames), or null when it went.
+async function settle(c, find, what) {
+  for (let i = 0; i < 10; i++) {
+    const now = find(await controls(what));
+    if (!now) return null;
+    if (sameRect(now.rect, c.rect)) return now;
+    c = now;
+  }
+  return c;
 }
 
 // Real mouse input. A click's press and release may land in one frame (egui
@@ -210,30 +237,61 @@ test(`every control can be pressed without a crash (${BACKEND})`, { timeout: WAL
     switch (c.role) {
       case 'slider':
       case 'drag_value': {
+        // Right, then (at the top of its range) left. A drag that did
+        // neither is tried once more from a settled layout: a notice that
+        // came or went, or a slow frame, can move the row under the pointer
+        // between the read and the press (then egui sees a click, and a drag
+        // value opens for typing: Escape closes it). A widget that does not
+        // take drags fails all of them.
         const w = c.rect[2] - c.rect[0];
-        await drag(c, Math.min(30, Math.max(10, w / 4)), 0, what);
-        let list = await controls(what);
-        let now = find(list);
-        if (now && now.numeric === before.numeric) {
-          // At the top of its range: the other way.
-          await drag(now, -Math.min(60, Math.max(20, w / 2)), 0, what);
+        let list, now = c;
+        for (let attempt = 0; attempt < 2 && now; attempt++) {
+          if (attempt) {
+            console.log(`  ${describe(c)} did not move: once more`);
+            await page.keyboard.press('Escape');
+            now = await settle(now, find, what);
+            now = now && await reveal(now, find);
+            if (!now) break;
+          }
+          await drag(now, Math.min(30, Math.max(10, w / 4)), 0, what);
           list = await controls(what);
           now = find(list);
+          if (now && now.numeric === before.numeric) {
+            // At the top of its range: the other way.
+            await drag(now, -Math.min(60, Math.max(20, w / 2)), 0, what);
+            list = await controls(what);
+            now = find(list);
+          }
+          if (!now || now.numeric !== before.numeric) break;
         }
+        list = list || await controls(what);
         return { how: 'dragged', effect: !now || now.numeric !== before.numeric, list };
       }
       case 'text_field': {
-        await click(c);
-        await frames(1, what);
-        await page.keyboard.type('1');
-        await page.keyboard.press('Enter');
-        await frames(1, what);
-        await page.keyboard.press('Tab');
-        await frames(1, what);
-        // Focus off the field (the flight keys must reach the app again).
-        await page.keyboard.press('Escape');
-        const list = await controls(what);
-        const now = find(list);
+        // Typed into; once more from a settled layout if the text did not
+        // change (as for a drag above).
+        let list, now = c;
+        for (let attempt = 0; attempt < 2 && now; attempt++) {
+          if (attempt) {
+            console.log(`  ${describe(c)} took no text: once more`);
+            now = await settle(now, find, what);
+            now = now && await reveal(now, find);
+            if (!now) break;
+          }
+          await click(now);
+          await frames(1, what);
+          await page.keyboard.type('1');
+          await page.keyboard.press('Enter');
+          await frames(1, what);
+          await page.keyboard.press('Tab');
+          await frames(1, what);
+          // Focus off the field (the flight keys must reach the app again).
+          await page.keyboard.press('Escape');
+          list = await controls(what);
+          now = find(list);
+          if (!now || now.value !== before.value) break;
+        }
+        list = list || await controls(what);
         return { how: 'typed', effect: !now || now.value !== before.value, list };
       }
       case 'splitter':
