@@ -4,6 +4,7 @@
 
 use glam::DVec3;
 use tiltlab::formats::propeller_csv::apc_9x45mr;
+use tiltlab::physics::frames::Frame;
 use tiltlab::physics::presets::Preset;
 use tiltlab::physics::trim::trim;
 use tiltlab::physics::{BatchSimulator, Environment, Inputs, Simulator, State, Vehicle};
@@ -12,8 +13,8 @@ use crate::common::constant_prop;
 
 /// A mix of vehicles: every preset, tilted variants, a constant propeller,
 /// rotor drag (never on the fused map), body drag with motor lag and wind,
-/// a hexacopter (another motor count, so another group) and a lane that
-/// diverges.
+/// a hexacopter (another motor count, so another group), an octocopter and
+/// a tricopter, and a lane that diverges.
 fn fleet() -> Vec<(Vehicle, Environment, State)> {
     let apc = apc_9x45mr();
     let calm = Environment::default();
@@ -51,6 +52,11 @@ fn fleet() -> Vec<(Vehicle, Environment, State)> {
     hexa.mass_kg *= 1.5;
     out.push((hexa.clone(), calm, State::default()));
     out.push((hexa, windy, State::default()));
+    // Eight motors and three (the batch unrolls its motor loop for 4, 6 and
+    // 8 motors and loops for any other count).
+    for frame in [Frame::OctoX, Frame::Tricopter] {
+        out.push((frame.vehicle(&apc), windy, State::default()));
+    }
     // Falling at nearly the speed limit: it diverges within a few dozen steps.
     let falling = State {
         velocity_nav_m_s: DVec3::new(0.0, 0.0, 999.9),

@@ -244,17 +244,35 @@ impl Group {
         let dist = (dist_force, dist_torque);
         let half = dt * L::splat(0.5);
         let mut holds = self.copies_hold(sims, live);
+        // Stages 2 to 4, each at s0 advanced along the stage before it,
+        // written out: not a closure (it would not share the SIMD target
+        // features pulp compiles this function with, were it not inlined),
+        // and not an array of stage derivatives (each stage's 416 bytes were
+        // copied into it through calls to memcpy, about a seventh of a step).
         let k1 = self.stage(sims, &s0, &dist, Some(want_outputs), &mut holds);
-        // Stages 2 to 4, each at s0 advanced along the stage before it (a
-        // loop, not a closure: a closure would not share the SIMD target
-        // features pulp compiles this function with, were it not inlined).
-        let mut k = [k1; 4];
-        for (i, h) in [half, half, dt].into_iter().enumerate() {
-            let at = kernel::advanced(&s0, &k[i], h);
-            k[i + 1] = self.stage(sims, &at, &dist, None, &mut holds);
-        }
+        let k2 = self.stage(
+            sims,
+            &kernel::advanced(&s0, &k1, half),
+            &dist,
+            None,
+            &mut holds,
+        );
+        let k3 = self.stage(
+            sims,
+            &kernel::advanced(&s0, &k2, half),
+            &dist,
+            None,
+            &mut holds,
+        );
+        let k4 = self.stage(
+            sims,
+            &kernel::advanced(&s0, &k3, dt),
+            &dist,
+            None,
+            &mut holds,
+        );
         let sixth = dt.div(L::splat(6.0));
-        let s = kernel::rk4_sum(&s0, &k, sixth);
+        let s = kernel::rk4_sum(&s0, [&k1, &k2, &k3, &k4], sixth);
         let ok = kernel::within_limits(&s);
         let mut failed = 0;
         for (l, (sim, stop)) in sims.iter_mut().zip(stopped).enumerate() {
@@ -308,7 +326,7 @@ impl Group {
         holds: &mut [Option<bool>; LANES],
     ) -> KDeriv<L> {
         let (body_from_nav, air) = kernel::body_air(s, self.body.wind_nav_m_s);
-        let (f, m, inside) = kernel::fused_wrench(&self.sum, &self.motors, air, s.rate_body_rad_s);
+        let (f, m, inside) = motors_wrench(&self.sum, &self.motors, air, s.rate_body_rad_s);
         let (mut d, _) =
             kernel::rigid_body(s, &self.body, &body_from_nav, air, f + dist.0, m + dist.1);
         for (l, sim) in sims.iter_mut().enumerate() {
@@ -369,6 +387,30 @@ impl Group {
         self.body.drag_quadratic.0[l] = b.drag_quadratic;
         self.copied[l] = fused.id;
     }
+}
+
+/// [`kernel::fused_wrench`] over a group's motors, with the motor count a
+/// constant for the common frames (4, 6 and 8 motors), so that the loop over
+/// them is unrolled: through a loop, LLVM carried the force and moment sums
+/// from motor to motor as separate f64 lanes, taken apart and put together
+/// again for every motor.
+#[inline(always)]
+fn motors_wrench(
+    sum: &MotorSum<L>,
+    motors: &[MotorMap<L>],
+    air_body_m_s: V3<L>,
+    rate_body_rad_s: V3<L>,
+) -> (V3<L>, V3<L>, <L as Lane>::Mask) {
+    if let Ok(m) = <&[MotorMap<L>; 4]>::try_from(motors) {
+        return kernel::fused_wrench(sum, m, air_body_m_s, rate_body_rad_s);
+    }
+    if let Ok(m) = <&[MotorMap<L>; 6]>::try_from(motors) {
+        return kernel::fused_wrench(sum, m, air_body_m_s, rate_body_rad_s);
+    }
+    if let Ok(m) = <&[MotorMap<L>; 8]>::try_from(motors) {
+        return kernel::fused_wrench(sum, m, air_body_m_s, rate_body_rad_s);
+    }
+    kernel::fused_wrench(sum, motors, air_body_m_s, rate_body_rad_s)
 }
 
 fn put3(dst: &mut V3<L>, l: usize, v: V3<f64>) {

@@ -189,10 +189,10 @@ pub(crate) fn advanced<T: Lane>(s: &KState<T>, d: &KDeriv<T>, k: T) -> KState<T>
 /// The RK4 step `s0 + (k1 + 2 k2 + 2 k3 + k4) dt / 6` (`sixth` = dt / 6),
 /// the attitude quaternion renormalised.
 #[inline(always)]
-pub(crate) fn rk4_sum<T: Lane>(s0: &KState<T>, k: &[KDeriv<T>; 4], sixth: T) -> KState<T> {
+pub(crate) fn rk4_sum<T: Lane>(s0: &KState<T>, k: [&KDeriv<T>; 4], sixth: T) -> KState<T> {
     let two = T::splat(2.0);
     let v = |f: fn(&KDeriv<T>) -> V3<T>| {
-        (f(&k[0]) + f(&k[1]).scale(two) + f(&k[2]).scale(two) + f(&k[3])).scale(sixth)
+        (f(k[0]) + f(k[1]).scale(two) + f(k[2]).scale(two) + f(k[3])).scale(sixth)
     };
     let q = (k[0].d_attitude + k[1].d_attitude.scale(two) + k[2].d_attitude.scale(two))
         + k[3].d_attitude;
