@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { root, out, BACKEND, EXPECTED_BACKEND, serveDist, launch, measureFrames } from './harness.mjs';
+import { root, out, BACKEND, EXPECTED_BACKEND, serveDist, launch, measureFrames, screenshotInPage } from './harness.mjs';
 
 // The native CLI of the same checkout (cargo's target directory may be elsewhere).
 const cargoTarget = process.env.CARGO_TARGET_DIR ? path.resolve(root, process.env.CARGO_TARGET_DIR) : path.join(root, 'target');
@@ -36,17 +36,10 @@ after(async () => {
   server?.close();
 });
 
-// Counts screenshot pixels by class, decoding the PNG in the page itself.
-async function pixelClasses(png) {
-  return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width; c.height = img.height;
-    const ctx = c.getContext('2d');
-    ctx.drawImage(img, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+// Counts the pixels of a screenshot decoded in the page (`screenshotInPage`) by class.
+async function pixelClasses() {
+  return page.evaluate(() => {
+    const d = window.tiltlabShot.data;
     let yellow = 0, magenta = 0, orange = 0, teal = 0, nonBg = 0;
     const colours = new Set();
     for (let i = 0; i < d.length; i += 4) {
@@ -59,7 +52,7 @@ async function pixelClasses(png) {
       if (i % 64 === 0) colours.add((r >> 4) * 256 + (g >> 4) * 16 + (b >> 4));
     }
     return { yellow, magenta, orange, teal, nonBg, colours: colours.size, total: d.length / 4 };
-  }, png.toString('base64'));
+  });
 }
 
 test('the page title names Tiltlab', async () => {
@@ -68,8 +61,8 @@ test('the page title names Tiltlab', async () => {
 
 test('the canvas shows the quadcopter, thrust arrows and plots', async () => {
   await page.waitForTimeout(1000);
-  const png = await page.screenshot({ path: path.join(out, `browser${suffix}.png`) });
-  const px = await pixelClasses(png);
+  await screenshotInPage(page, { path: path.join(out, `browser${suffix}.png`) });
+  const px = await pixelClasses();
   console.log('pixels', JSON.stringify(px));
   // A blank canvas is one colour; the panels, plots and vehicle cover about 19 % of
   // the page in the scene's background colour's complement, so 10 % means drawn.
@@ -88,28 +81,21 @@ test('the canvas shows the quadcopter, thrust arrows and plots', async () => {
 test('the frame is presented upright and in place', async () => {
   const layout = await page.evaluate(() => window.tiltlab.layout());
   const side = layout.side_panel;
-  const png = await page.screenshot();
-  const lines = await page.evaluate(async ({ b64, side }) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width; c.height = img.height;
-    const ctx = c.getContext('2d');
-    ctx.drawImage(img, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
-    const at = (x, y) => { const i = 4 * (y * c.width + x); return [d[i], d[i + 1], d[i + 2]]; };
+  await screenshotInPage(page);
+  const lines = await page.evaluate((side) => {
+    const { width, height, data: d } = window.tiltlabShot;
+    const at = (x, y) => { const i = 4 * (y * width + x); return [d[i], d[i + 1], d[i + 2]]; };
     const fill = at(3, 5);
     const differs = (p) => Math.abs(p[0] - fill[0]) + Math.abs(p[1] - fill[1]) + Math.abs(p[2] - fill[2]) > 12;
     // Column 3 (left of every widget) from top to bottom; the row through
     // the side panel's middle from its left edge into the 3D view.
     const rows = [];
-    for (let y = 0; y < c.height; y++) if (differs(at(3, y))) rows.push(y);
+    for (let y = 0; y < height; y++) if (differs(at(3, y))) rows.push(y);
     const y = Math.round((side[1] + side[3]) / 2);
     let edge = null;
     for (let x = Math.round(side[2]) - 12; x < Math.round(side[2]) + 12 && edge === null; x++) if (differs(at(x, y))) edge = x;
-    return { rows, edge, fill, height: c.height };
-  }, { b64: png.toString('base64'), side });
+    return { rows, edge, fill, height };
+  }, side);
   console.log('presented lines', JSON.stringify({ side, ...lines }));
   assert.equal(lines.rows.length, 1, `one line across column 3 (the menu bar's), found rows ${JSON.stringify(lines.rows)}`);
   // egui strokes a panel's edge half a pixel inside it: the last row (column)

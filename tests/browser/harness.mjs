@@ -157,3 +157,22 @@ export async function measureFrames(page, n) {
     frame_median_ms: stats.median_ms, frame_p95_ms: stats.p95_ms, frames: stats.frames, raf_frames: measured.raf, first_frame_ms: first,
   };
 }
+
+/// Takes a screenshot (playwright's `options`, e.g. `path`) and decodes it
+/// in the page, where the pixel checks that follow read it:
+/// `window.tiltlabShot` holds `width`, `height` and the RGBA `data`. Returns
+/// the PNG.
+export async function screenshotInPage(page, options = {}) {
+  const png = await page.screenshot(options);
+  await page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(img, 0, 0);
+    window.tiltlabShot = { width: img.width, height: img.height, data: ctx.getImageData(0, 0, img.width, img.height).data };
+  }, png.toString('base64'));
+  return png;
+}

@@ -8,7 +8,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { out, BACKEND, serveDist, launch, openApp, closeAll, sleep, findControl, clickControl } from './harness.mjs';
+import { out, BACKEND, serveDist, launch, openApp, closeAll, sleep, findControl, clickControl, screenshotInPage } from './harness.mjs';
 
 let server, browser, page;
 const pageErrors = [];
@@ -43,25 +43,21 @@ const sidePanelPixels = (rgb, tol = 6) => pixels('side_panel', { rgb, tol });
 // blue by 60 (the shaded lift arrows: lighting changes their shade).
 async function pixels(where, { rgb = [0, 0, 0], tol = 6, green = false }) {
   const side = (await page.evaluate(() => window.tiltlab.layout()))[where];
-  const png = await page.screenshot();
-  return page.evaluate(async ({ b64, side, rgb, tol, green }) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width; c.height = img.height;
-    const ctx = c.getContext('2d');
-    ctx.drawImage(img, 0, 0);
+  await screenshotInPage(page);
+  return page.evaluate(({ side, rgb, tol, green }) => {
+    const { width, height, data } = window.tiltlabShot;
     const [x0, y0] = [Math.ceil(side[0]), Math.ceil(side[1])];
-    const [x1, y1] = [Math.min(img.width, Math.floor(side[2])), Math.min(img.height, Math.floor(side[3]))];
-    const d = ctx.getImageData(x0, y0, x1 - x0, y1 - y0).data;
+    const [x1, y1] = [Math.min(width, Math.floor(side[2])), Math.min(height, Math.floor(side[3]))];
+    const d = data;
     let n = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (green ? d[i + 1] > 120 && d[i + 1] > d[i] + 60 && d[i + 1] > d[i + 2] + 60
-        : Math.abs(d[i] - rgb[0]) <= tol && Math.abs(d[i + 1] - rgb[1]) <= tol && Math.abs(d[i + 2] - rgb[2]) <= tol) n++;
+    for (let y = y0; y < y1; y++) {
+      for (let i = 4 * (y * width + x0); i < 4 * (y * width + x1); i += 4) {
+        if (green ? d[i + 1] > 120 && d[i + 1] > d[i] + 60 && d[i + 1] > d[i + 2] + 60
+          : Math.abs(d[i] - rgb[0]) <= tol && Math.abs(d[i + 1] - rgb[1]) <= tol && Math.abs(d[i + 2] - rgb[2]) <= tol) n++;
+      }
     }
     return n;
-  }, { b64: png.toString('base64'), side, rgb, tol, green });
+  }, { side, rgb, tol, green });
 }
 
 test('the moment-parts section draws its bars, and the parts add to the total', async () => {

@@ -239,7 +239,7 @@ fn scenarios() -> Vec<tiltlab::physics::Scenario> {
     }];
     out.push(swept);
     let env = Environment::default();
-    let hexa = tiltlab::physics::frames::Frame::HexaXPpnnpn.vehicle(&apc);
+    let hexa = Frame::HexaXPpnnpn.vehicle(&apc);
     let mut sc = crate::common::scenario(hexa, env, 1.0, 0.001, BaseRpm::Trim);
     sc.controller = Some(tiltlab::physics::control::Gains::default());
     sc.run.failures.push(FailureEvent {
