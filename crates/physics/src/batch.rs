@@ -326,7 +326,8 @@ impl Group {
         holds: &mut [Option<bool>; LANES],
     ) -> KDeriv<L> {
         let (body_from_nav, air) = kernel::body_air(s, self.body.wind_nav_m_s);
-        let (f, m, inside) = motors_wrench(&self.sum, &self.motors, air, s.rate_body_rad_s);
+        let (f, m, inside) =
+            kernel::fused_wrench_unrolled(&self.sum, &self.motors, air, s.rate_body_rad_s);
         let (mut d, _) =
             kernel::rigid_body(s, &self.body, &body_from_nav, air, f + dist.0, m + dist.1);
         for (l, sim) in sims.iter_mut().enumerate() {
@@ -387,30 +388,6 @@ impl Group {
         self.body.drag_quadratic.0[l] = b.drag_quadratic;
         self.copied[l] = fused.id;
     }
-}
-
-/// [`kernel::fused_wrench`] over a group's motors, with the motor count a
-/// constant for the common frames (4, 6 and 8 motors), so that the loop over
-/// them is unrolled: through a loop, LLVM carried the force and moment sums
-/// from motor to motor as separate f64 lanes, taken apart and put together
-/// again for every motor.
-#[inline(always)]
-fn motors_wrench(
-    sum: &MotorSum<L>,
-    motors: &[MotorMap<L>],
-    air_body_m_s: V3<L>,
-    rate_body_rad_s: V3<L>,
-) -> (V3<L>, V3<L>, <L as Lane>::Mask) {
-    if let Ok(m) = <&[MotorMap<L>; 4]>::try_from(motors) {
-        return kernel::fused_wrench(sum, m, air_body_m_s, rate_body_rad_s);
-    }
-    if let Ok(m) = <&[MotorMap<L>; 6]>::try_from(motors) {
-        return kernel::fused_wrench(sum, m, air_body_m_s, rate_body_rad_s);
-    }
-    if let Ok(m) = <&[MotorMap<L>; 8]>::try_from(motors) {
-        return kernel::fused_wrench(sum, m, air_body_m_s, rate_body_rad_s);
-    }
-    kernel::fused_wrench(sum, motors, air_body_m_s, rate_body_rad_s)
 }
 
 fn put3(dst: &mut V3<L>, l: usize, v: V3<f64>) {

@@ -124,7 +124,7 @@ impl FusedMotors {
         if !self.usable {
             return None;
         }
-        let (force, moment, inside) = kernel::fused_wrench(
+        let (force, moment, inside) = kernel::fused_wrench_unrolled(
             &self.sum,
             &self.motors,
             air_body_m_s.into(),

@@ -118,6 +118,30 @@ pub(crate) fn fused_wrench<T: Lane>(
     (force, moment, inside)
 }
 
+/// [`fused_wrench`] with the motor count a constant for the common frames
+/// (4, 6 and 8 motors), so that the loop over the motors is unrolled (in
+/// lanes, through a loop, LLVM carried the force and moment sums from motor
+/// to motor as separate f64s, taken apart and put together again for every
+/// motor); any other count loops.
+#[inline(always)]
+pub(crate) fn fused_wrench_unrolled<T: Lane>(
+    sum: &MotorSum<T>,
+    motors: &[MotorMap<T>],
+    air_body_m_s: V3<T>,
+    rate_body_rad_s: V3<T>,
+) -> (V3<T>, V3<T>, T::Mask) {
+    if let Ok(m) = <&[MotorMap<T>; 4]>::try_from(motors) {
+        return fused_wrench(sum, m, air_body_m_s, rate_body_rad_s);
+    }
+    if let Ok(m) = <&[MotorMap<T>; 6]>::try_from(motors) {
+        return fused_wrench(sum, m, air_body_m_s, rate_body_rad_s);
+    }
+    if let Ok(m) = <&[MotorMap<T>; 8]>::try_from(motors) {
+        return fused_wrench(sum, m, air_body_m_s, rate_body_rad_s);
+    }
+    fused_wrench(sum, motors, air_body_m_s, rate_body_rad_s)
+}
+
 /// The derivative of a state given its attitude matrix, body airspeed and
 /// the body's whole wrench less body drag (motors and disturbances): body
 /// drag added, then eqs. 5, 6, 20-22 and 27. Returns the derivative and the
