@@ -250,27 +250,9 @@ impl Group {
         // and not an array of stage derivatives (each stage's 416 bytes were
         // copied into it through calls to memcpy, about a seventh of a step).
         let k1 = self.stage(sims, &s0, &dist, Some(want_outputs), &mut holds);
-        let k2 = self.stage(
-            sims,
-            &kernel::advanced(&s0, &k1, half),
-            &dist,
-            None,
-            &mut holds,
-        );
-        let k3 = self.stage(
-            sims,
-            &kernel::advanced(&s0, &k2, half),
-            &dist,
-            None,
-            &mut holds,
-        );
-        let k4 = self.stage(
-            sims,
-            &kernel::advanced(&s0, &k3, dt),
-            &dist,
-            None,
-            &mut holds,
-        );
+        let k2 = self.stage_along(sims, &s0, &k1, half, &dist, &mut holds);
+        let k3 = self.stage_along(sims, &s0, &k2, half, &dist, &mut holds);
+        let k4 = self.stage_along(sims, &s0, &k3, dt, &dist, &mut holds);
         let sixth = dt.div(L::splat(6.0));
         let s = kernel::rk4_sum(&s0, [&k1, &k2, &k3, &k4], sixth);
         let ok = kernel::within_limits(&s);
@@ -355,6 +337,21 @@ impl Group {
             }
         }
         d
+    }
+
+    /// An inner stage's derivative: [`Self::stage`] at `s0` advanced by `h`
+    /// along the stage before it, `k`.
+    #[inline(always)]
+    fn stage_along(
+        &mut self,
+        sims: &mut [Simulator],
+        s0: &KState<L>,
+        k: &KDeriv<L>,
+        h: L,
+        dist: &(V3<L>, V3<L>),
+        holds: &mut [Option<bool>; LANES],
+    ) -> KDeriv<L> {
+        self.stage(sims, &kernel::advanced(s0, k, h), dist, None, holds)
     }
 
     /// Copies lane `l`'s simulator's fused map and body constants into the group.
