@@ -254,11 +254,7 @@ impl Simulator {
             .derivative_quiet(&stage(&k2, 0.5 * dt), &self.held);
         let k4 = self.model.derivative_quiet(&stage(&k3, dt), &self.held);
         let k = [k1, k2, k3, k4].map(KDeriv::from);
-        let s = State::from(kernel::rk4_sum(
-            &ks0,
-            [&k[0], &k[1], &k[2], &k[3]],
-            dt / 6.0,
-        ));
+        let s = State::from(kernel::rk4_sum(&ks0, k.each_ref(), dt / 6.0));
         self.finish_step(s, inputs)
     }
 
