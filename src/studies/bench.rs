@@ -76,7 +76,7 @@ pub fn batch_steps_per_second(vehicles: usize, min_steps: u64, clock_s: &dyn Fn(
             }
             let k = (steps - done).min(2000);
             for _ in 0..k {
-                batch.step(&inputs, &[]);
+                batch.step(&inputs);
             }
             done += k;
         }

@@ -101,11 +101,11 @@ fn every_lane_gives_its_own_simulators_bits() {
     let steps = 1500;
     for k in 0..steps {
         let ins: Vec<Inputs> = (0..alone.len()).map(|i| inputs(&base[i], i, k)).collect();
-        // Outputs wanted on every third step, from lane 1 on every fifth.
+        // Outputs (found when asked) compared on every third step, lane 1's on every fifth.
         let want: Vec<bool> = (0..alone.len())
             .map(|i| k % if i == 1 { 5 } else { 3 } == 0)
             .collect();
-        for i in batch.step(&ins, &want) {
+        for i in batch.step(&ins) {
             stopped_at[i] = Some(k);
         }
         for (i, sim) in alone.iter_mut().enumerate() {
@@ -174,7 +174,7 @@ fn a_lane_changed_mid_run_is_followed() {
             alone[1].reset(upset, &rpm);
             batch.sim_mut(1).reset(upset, &rpm);
         }
-        assert!(batch.step(&ins, &[]).is_empty());
+        assert!(batch.step(&ins).is_empty());
         for (i, sim) in alone.iter_mut().enumerate() {
             sim.step(&ins[i]).unwrap();
             assert_eq!(

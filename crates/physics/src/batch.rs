@@ -114,20 +114,17 @@ impl BatchSimulator {
     }
 
     /// One step of every lane that has not stopped and is not parked, lane `i` under
-    /// `inputs[i]`, as [`Simulator::step`] would; where `outputs[i]` is true,
-    /// lane `i`'s motor outputs at the step's start are written too (else
-    /// they are left as they were). Returns the lanes that stopped on this
-    /// step. `inputs` holds one entry per lane, `outputs` one per lane or none.
+    /// `inputs[i]`, as [`Simulator::step`] would (its motor outputs at the
+    /// step's start are found when asked, [`Simulator::motor_outputs`]).
+    /// Returns the lanes that stopped on this step. `inputs` holds one entry per lane.
     ///
     /// # Panics
     ///
     /// If `inputs` has fewer entries than the batch has lanes.
-    pub fn step(&mut self, inputs: &[Inputs], outputs: &[bool]) -> Vec<usize> {
+    pub fn step(&mut self, inputs: &[Inputs]) -> Vec<usize> {
         let mut newly = Vec::new();
         for g in &mut self.groups {
             let range = g.first..g.first + g.len;
-            let want = |l: usize| outputs.get(g.first + l).copied().unwrap_or(false);
-            let want: [bool; LANES] = std::array::from_fn(want);
             let live: [bool; LANES] = std::array::from_fn(|l| {
                 let i = g.first + l;
                 l < g.len && self.stopped[i].is_none() && !self.parked[i]
@@ -140,7 +137,6 @@ impl BatchSimulator {
                 sims: &mut self.sims[range.clone()],
                 live,
                 inputs: &inputs[range.clone()],
-                want,
                 stopped: &mut self.stopped[range.clone()],
             });
             newly.extend(
@@ -161,7 +157,6 @@ struct GroupStep<'a> {
     sims: &'a mut [Simulator],
     live: [bool; LANES],
     inputs: &'a [Inputs],
-    want: [bool; LANES],
     /// The group's lanes' entries of [`BatchSimulator::stopped`].
     stopped: &'a mut [Option<ModelError>],
 }
@@ -173,7 +168,7 @@ impl pulp::WithSimd for GroupStep<'_> {
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
         self.group
-            .step(self.sims, self.live, self.inputs, self.want, self.stopped)
+            .step(self.sims, self.live, self.inputs, self.stopped)
     }
 }
 
@@ -224,7 +219,6 @@ impl Group {
         sims: &mut [Simulator],
         live: [bool; LANES],
         inputs: &[Inputs],
-        want_outputs: [bool; LANES],
         stopped: &mut [Option<ModelError>],
     ) -> u8 {
         let mut s0 = splat_state(&State::default());
@@ -249,7 +243,7 @@ impl Group {
         // features pulp compiles this function with, were it not inlined),
         // and not an array of stage derivatives (each stage's 416 bytes were
         // copied into it through calls to memcpy, about a seventh of a step).
-        let k1 = self.stage(sims, &s0, &dist, Some(want_outputs), &mut holds);
+        let k1 = self.stage(sims, &s0, &dist, true, &mut holds);
         let k2 = self.stage_along(sims, &s0, &k1, half, &dist, &mut holds);
         let k3 = self.stage_along(sims, &s0, &k2, half, &dist, &mut holds);
         let k4 = self.stage_along(sims, &s0, &k3, dt, &dist, &mut holds);
@@ -296,15 +290,15 @@ impl Group {
 
     /// One RK4 stage's derivative at `s` for every live lane (`holds`, see
     /// [`Self::copies_hold`]): side by side where a lane's copied map holds,
-    /// else by its own simulator. `first` (the first stage) names the lanes
-    /// whose outputs are wanted.
+    /// else by its own simulator (`first`: the step's first stage, which
+    /// updates a simulator's table pieces and map).
     #[inline(always)]
     fn stage(
         &mut self,
         sims: &mut [Simulator],
         s: &KState<L>,
         dist: &(V3<L>, V3<L>),
-        first: Option<[bool; LANES]>,
+        first: bool,
         holds: &mut [Option<bool>; LANES],
     ) -> KDeriv<L> {
         let (body_from_nav, air) = kernel::body_air(s, self.body.wind_nav_m_s);
@@ -316,19 +310,17 @@ impl Group {
             let Some(copy_holds) = holds[l] else {
                 continue;
             };
-            let wants_outputs = first.is_some_and(|w| w[l]);
-            if inside[l] != 0 && copy_holds && !wants_outputs {
+            if inside[l] != 0 && copy_holds {
                 continue;
             }
             let state = State::from(lane_state(s, l));
-            let dl = if first.is_some() {
-                sim.model
-                    .derivative_first(&state, &mut sim.held, &mut sim.outputs)
+            let dl = if first {
+                sim.model.derivative_first(&state, &mut sim.held)
             } else {
                 sim.model.derivative_quiet(&state, &sim.held)
             };
             put_deriv(&mut d, l, &KDeriv::from(dl));
-            if first.is_some() {
+            if first {
                 let fused = &sim.held.fused;
                 if sim.held.fused_current && fused.usable && self.copied[l] != fused.id {
                     self.copy_lane(l, sim);
@@ -351,7 +343,7 @@ impl Group {
         dist: &(V3<L>, V3<L>),
         holds: &mut [Option<bool>; LANES],
     ) -> KDeriv<L> {
-        self.stage(sims, &kernel::advanced(s0, k, h), dist, None, holds)
+        self.stage(sims, &kernel::advanced(s0, k, h), dist, false, holds)
     }
 
     /// Copies lane `l`'s simulator's fused map and body constants into the group.

@@ -26,24 +26,20 @@ impl Model {
         }
     }
 
-    /// The derivative at the start of a step (the first RK4 stage), writing
-    /// each motor's output: moves each motor to the table's piece around its
-    /// J here if it left it, rebuilds the fused map if a speed or a piece
-    /// changed, and uses it if every J is on its piece (else the per-motor terms).
+    /// The derivative at the start of a step (the first RK4 stage): moves
+    /// each motor to the table's piece around its J here if it left it,
+    /// rebuilds the fused map if a speed or a piece changed, and uses it if
+    /// every J is on its piece (else the per-motor terms). Each motor's
+    /// output there is [`Self::outputs_at`]'s, found only when asked.
     #[inline]
-    pub fn derivative_first(
-        &self,
-        s: &State,
-        held: &mut Held,
-        outputs: &mut [MotorOutput],
-    ) -> Deriv {
+    pub fn derivative_first(&self, s: &State, held: &mut Held) -> Deriv {
         let ks = KState::from(*s);
         let body = self.body();
         let (body_from_nav, air) = kernel::body_air(&ks, body.wind_nav_m_s);
         let (air_body, w) = (DVec3::from(air), s.rate_body_rad_s);
         let mut motors = None;
         if held.fused_current {
-            motors = held.fused.wrench::<true>(self, held, air_body, w, outputs);
+            motors = held.fused.wrench(air_body, w);
         }
         if motors.is_none() {
             self.update_segments_at(air_body, w, held);
@@ -53,13 +49,22 @@ impl Model {
                 held.fused = fused;
                 held.fused_current = true;
             }
-            motors = held.fused.wrench::<true>(self, held, air_body, w, outputs);
+            motors = held.fused.wrench(air_body, w);
         }
         let motors = match motors {
             Some(m) => m,
-            None => self.motor_wrench_impl(held, air_body, w, &mut Outputs(outputs)),
+            None => self.motor_wrench_impl(held, air_body, w, &mut Quiet),
         };
         self.rigid_body(&ks, &body, &body_from_nav, air, motors, held, &mut Quiet)
+    }
+
+    /// Each motor's output at state `s` under `held` (after the first stage
+    /// of a step from `s`, [`Self::derivative_first`], has set its pieces):
+    /// the per-motor terms at the body airspeed the stage found, so the
+    /// outputs of the model the step used, bit for bit.
+    pub(crate) fn outputs_at(&self, s: &State, held: &Held, outputs: &mut [MotorOutput]) {
+        let (_, air) = kernel::body_air(&KState::from(*s), self.wind_nav_m_s.into());
+        self.motor_wrench_impl(held, air.into(), s.rate_body_rad_s, &mut Outputs(outputs));
     }
 
     /// The derivative without the per-motor outputs (inner RK4 stages), by
@@ -71,7 +76,7 @@ impl Model {
         let (body_from_nav, air) = kernel::body_air(&ks, body.wind_nav_m_s);
         let (air_body, w) = (DVec3::from(air), s.rate_body_rad_s);
         let fused = if held.fused_current {
-            held.fused.wrench::<false>(self, held, air_body, w, &mut [])
+            held.fused.wrench(air_body, w)
         } else {
             None
         };

@@ -19,10 +19,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::DVec3;
 
-use crate::dynamics::{Held, Model, MotorOutput, PropModel, Wrench};
+use crate::dynamics::{Held, Model, PropModel, Wrench};
 use crate::kernel::{self, MotorMap, MotorSum};
 use crate::lanes::V3;
-use crate::propeller::{Coefficients, LinearSegment};
+use crate::propeller::LinearSegment;
 
 /// Where the next map's [`FusedMotors::id`] comes from.
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
@@ -110,17 +110,9 @@ impl FusedMotors {
 
     /// The motors' wrench at body airspeed `air_body_m_s` and rates
     /// `rate_body_rad_s`, or `None` when the map does not hold there (a J off
-    /// its piece, or not finite). With `outputs`, each motor's output is
-    /// written as [`Model::motor_terms`] would (only meaningful on `Some`).
+    /// its piece, or not finite).
     #[inline(always)]
-    pub(crate) fn wrench<const OUTPUTS: bool>(
-        &self,
-        model: &Model,
-        held: &Held,
-        air_body_m_s: DVec3,
-        rate_body_rad_s: DVec3,
-        outputs: &mut [MotorOutput],
-    ) -> Option<Wrench> {
+    pub(crate) fn wrench(&self, air_body_m_s: DVec3, rate_body_rad_s: DVec3) -> Option<Wrench> {
         if !self.usable {
             return None;
         }
@@ -130,24 +122,6 @@ impl FusedMotors {
             air_body_m_s.into(),
             rate_body_rad_s.into(),
         );
-        if OUTPUTS {
-            for (i, f) in self.motors.iter().enumerate() {
-                let (v_axial, j) = f.advance_ratio(air_body_m_s.into(), rate_body_rad_s.into());
-                if let (Some(out), Some(m), Some(h)) =
-                    (outputs.get_mut(i), model.motors.get(i), held.motors.get(i))
-                {
-                    let c = match &m.prop {
-                        PropModel::Table(_) => h.segment.at(j),
-                        PropModel::Constant { ct, cp } => Coefficients {
-                            ct: *ct,
-                            cp: *cp,
-                            below_data: false,
-                        },
-                    };
-                    *out = Model::motor_output(m, h, v_axial, j, c);
-                }
-            }
-        }
         inside.then_some(Wrench {
             force_body_n: force.into(),
             moment_body_n_m: moment.into(),

@@ -1,7 +1,7 @@
 //! The fast paths agree with the reference: the fused map with the per-motor
 //! terms (1e-12 of the terms' size), the table's linear pieces (edges held)
-//! with the bilinear lookup, and the outputs the fused path writes with the
-//! per-motor ones (identical).
+//! with the bilinear lookup, and a step's motor outputs, found when asked,
+//! with the table at each motor's J at the step's start.
 
 use std::sync::Arc;
 
@@ -10,6 +10,7 @@ use glam::{DQuat, DVec3};
 use crate::dynamics::{Held, Model, MotorOutput, Quiet, State};
 use crate::presets::Preset;
 use crate::propeller::{Propeller, PropellerKind, PropellerTable, RpmBlock};
+use crate::sim::{Inputs, Simulator};
 use crate::vehicle::{Environment, Vehicle};
 
 /// A small deterministic generator (xorshift64*), uniform in `lo..hi`.
@@ -148,9 +149,8 @@ fn fused_map_equals_the_per_motor_terms() {
             };
             let mut held = Held::default();
             model.hold(&rpm, DVec3::ZERO, DVec3::ZERO, &mut held);
-            let mut out = vec![MotorOutput::default(); v.motors.len()];
             // The first stage finds the pieces and builds the map.
-            model.derivative_first(&state, &mut held, &mut out);
+            model.derivative_first(&state, &mut held);
             assert!(held.fused_current);
             // Nearby states (as the later RK4 stages see them) and the start itself.
             for k in 0..4 {
@@ -158,11 +158,7 @@ fn fused_map_equals_the_per_motor_terms() {
                     * (state.velocity_nav_m_s - env.wind_nav_m_s)
                     + rng.vec(if k == 0 { 0.0 } else { 0.05 });
                 let w = state.rate_body_rad_s + rng.vec(if k == 0 { 0.0 } else { 0.05 });
-                let mut fused_out = vec![MotorOutput::default(); v.motors.len()];
-                let Some(fused) = held
-                    .fused
-                    .wrench::<true>(&model, &held, air, w, &mut fused_out)
-                else {
+                let Some(fused) = held.fused.wrench(air, w) else {
                     continue;
                 };
                 used += 1;
@@ -187,8 +183,6 @@ fn fused_map_equals_the_per_motor_terms() {
                     dm <= 1e-12 * m_scale.max(1e-300),
                     "moment {dm} of {m_scale}"
                 );
-                let want: Vec<MotorOutput> = terms.iter().map(|t| t.output).collect();
-                assert_eq!(fused_out, want);
             }
         }
     }
@@ -208,8 +202,10 @@ fn a_step_by_the_fused_map_stays_with_the_reference_derivative() {
             let state = rng.state();
             let mut held = Held::default();
             model.hold(&rpm, rng.vec(0.5), rng.vec(0.05), &mut held);
+            let fast = model.derivative_first(&state, &mut held);
+            // The outputs found afterwards are those of the reference's terms.
             let mut out = vec![MotorOutput::default(); v.motors.len()];
-            let fast = model.derivative_first(&state, &mut held, &mut out);
+            model.outputs_at(&state, &held, &mut out);
             let quiet = model.derivative_quiet(&state, &held);
             let mut ref_out = vec![MotorOutput::default(); v.motors.len()];
             let reference = model.derivative_reference(&state, &held, &mut ref_out);
@@ -261,7 +257,7 @@ fn a_stage_quaternion_off_unit_rotates_as_its_normalised_self() {
                 };
                 let mut out_k = vec![MotorOutput::default(); v.motors.len()];
                 let mut held_k = held.clone();
-                let first = model.derivative_first(&stage, &mut held_k, &mut out_k);
+                let first = model.derivative_first(&stage, &mut held_k);
                 let quiet = model.derivative_quiet(&stage, &held_k);
                 let reference = model.derivative_reference(&stage, &held, &mut out_k);
                 for d in [first, quiet, reference] {
@@ -284,4 +280,78 @@ fn a_stage_quaternion_off_unit_rotates_as_its_normalised_self() {
             }
         }
     }
+}
+
+#[test]
+fn a_steps_motor_outputs_are_the_table_at_each_motors_j_where_it_started() {
+    // A step no longer writes its motors' outputs; `motor_outputs` finds them
+    // when asked. They must be the model at the state the step started from:
+    // J from that state's airspeed along each motor's axis, CT and CP from
+    // the table there, thrust and torque from them; and a change of vehicle
+    // (which drops what the step held) keeps them.
+    let env = Environment {
+        wind_nav_m_s: DVec3::new(2.0, -1.0, 0.3),
+        ..Environment::default()
+    };
+    let mut rng = Rng(31);
+    let mut checked = 0;
+    for v in vehicles() {
+        let n = v.motors.len();
+        let mut sim = Simulator::new(v.clone(), env, 0.001).unwrap();
+        sim.reset(rng.state(), &rng.speeds(n));
+        let mut inputs = Inputs {
+            rpm: rng.speeds(n),
+            ..Inputs::default()
+        };
+        for k in 0..60 {
+            if k % 7 == 0 {
+                inputs.rpm = rng.speeds(n);
+            }
+            let before = *sim.state();
+            if sim.step(&inputs).is_err() {
+                break;
+            }
+            let got = sim.motor_outputs();
+            assert_eq!(got.len(), n);
+            let air = before.nav_from_body.inverse() * (before.velocity_nav_m_s - env.wind_nav_m_s);
+            for (i, (m, o)) in v.motors.iter().zip(&got).enumerate() {
+                let d = m.thrust_dir_body();
+                let v_axial = (air + before.rate_body_rad_s.cross(m.position_body_m)).dot(d);
+                let dia = m.propeller.diameter_m;
+                let n_rev_s = inputs.rpm[i] / 60.0;
+                let j = v_axial / (n_rev_s * dia);
+                let (ct, cp) = match &m.propeller.kind {
+                    PropellerKind::Table(t) => {
+                        let c = t.at(j, inputs.rpm[i]);
+                        (c.ct, c.cp)
+                    }
+                    PropellerKind::Constant { ct, cp } => (*ct, *cp),
+                };
+                let q = env.air_density_kg_m3 * n_rev_s * n_rev_s * dia.powi(4);
+                let close = |a: f64, b: f64, what: &str| {
+                    assert!(
+                        (a - b).abs() <= 1e-11 * (1.0 + b.abs()),
+                        "motor {i}, step {k}: {what} {a} against {b}"
+                    );
+                };
+                assert_eq!(o.rpm, inputs.rpm[i]);
+                close(o.v_axial_m_s, v_axial, "axial airspeed");
+                close(o.j, j, "J");
+                close(o.ct, ct, "CT");
+                close(o.cp, cp, "CP");
+                close(o.thrust_n, ct * q, "thrust");
+                close(o.torque_n_m, cp * q * dia / std::f64::consts::TAU, "torque");
+                checked += 1;
+            }
+        }
+        // Replacing the vehicle drops what the step held, not its outputs.
+        let last = sim.motor_outputs();
+        sim.set_vehicle(v.clone()).unwrap();
+        assert_eq!(sim.motor_outputs(), last);
+        let mut fewer = v.clone();
+        fewer.motors.pop();
+        sim.set_vehicle(fewer).unwrap();
+        assert_eq!(sim.motor_outputs(), last[..n - 1]);
+    }
+    assert!(checked > 1000, "{checked}");
 }

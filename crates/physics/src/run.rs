@@ -423,9 +423,10 @@ impl<'a> Flight<'a> {
     ) -> Result<(), E> {
         self.record.t_s = k as f64 * self.sc.run.dt_s;
         self.record.state = before;
-        self.record.motors.clear();
         if motors {
-            self.record.motors.extend_from_slice(sim.motor_outputs());
+            sim.motor_outputs_into(&mut self.record.motors);
+        } else {
+            self.record.motors.clear();
         }
         self.written += 1;
         sink(&self.record)

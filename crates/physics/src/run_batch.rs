@@ -35,13 +35,11 @@ impl Scenario {
         let lanes = flights.len();
         let mut batch = BatchSimulator::new(sims);
         let mut inputs = vec![Inputs::default(); lanes];
-        let mut want = vec![false; lanes];
         let mut before = vec![State::default(); lanes];
         let mut left = lanes;
         let mut k = 0;
         while left > 0 {
             for (l, slot) in flights.iter_mut().enumerate() {
-                want[l] = false;
                 let Some((i, f)) = slot else { continue };
                 if let Err(e) = f.prepare(k, batch.sim_mut(l), &mut inputs[l]) {
                     results[*i] = Some(Err(e.into()));
@@ -55,11 +53,9 @@ impl Scenario {
                     // The last record's outputs, as `run` finds them.
                     batch.park(l);
                     batch.sim_mut(l).evaluate(&inputs[l]);
-                } else {
-                    want[l] = motors && f.due(k);
                 }
             }
-            for l in batch.step(&inputs, &want) {
+            for l in batch.step(&inputs) {
                 if let Some((_, f)) = &mut flights[l] {
                     f.stopped = batch.stopped(l).cloned();
                 }

@@ -51,7 +51,13 @@ pub struct Simulator {
     /// Actual motor speeds, rpm (they lag the command when a motor time constant is set).
     motor_rpm: Vec<f64>,
     pub(crate) held: Held,
-    pub(crate) outputs: Vec<MotorOutput>,
+    /// Each motor's output where [`Self::outputs_at`] is `None` (after
+    /// [`Self::evaluate`], or kept when the vehicle changed).
+    outputs: Vec<MotorOutput>,
+    /// The state at the start of the last step, where
+    /// [`Self::motor_outputs`] finds each motor's output when asked (with
+    /// `held` as that step held it), so that a step does not write them.
+    outputs_at: Option<State>,
     /// The speed commands (rpm, as bits) that `held` was last found for, and
     /// whether that still stands: with no motor lag the same commands give
     /// the same speeds, so [`Self::hold`] need not look again. Kept for up
@@ -85,6 +91,7 @@ impl Simulator {
             motor_rpm: vec![0.0; n],
             held: Held::default(),
             outputs: vec![MotorOutput::default(); n],
+            outputs_at: None,
             held_command_bits: [0; HELD_COMMANDS],
             held_command_current: false,
         })
@@ -102,6 +109,7 @@ impl Simulator {
     pub fn set_vehicle(&mut self, vehicle: Vehicle) -> Result<(), ModelError> {
         vehicle.validate()?;
         let n = vehicle.motors.len();
+        self.keep_outputs();
         self.model = Model::new(&vehicle, &self.env);
         self.held = Held::default();
         self.held_command_current = false;
@@ -114,6 +122,7 @@ impl Simulator {
     /// Replaces the environment, keeping the state.
     pub fn set_environment(&mut self, env: Environment) -> Result<(), ModelError> {
         env.validate()?;
+        self.keep_outputs();
         self.model = Model::new(&self.vehicle, &env);
         self.held = Held::default();
         self.held_command_current = false;
@@ -166,9 +175,34 @@ impl Simulator {
         self.state = state;
     }
 
-    /// Each motor's output at the start of the last step (or after [`Self::evaluate`]).
-    pub fn motor_outputs(&self) -> &[MotorOutput] {
-        &self.outputs
+    /// Each motor's output at the start of the last step (or at the state
+    /// of the last [`Self::evaluate`]): found when asked, from the state the
+    /// step started at and what it held, by the same per-motor terms as the
+    /// step's first RK4 stage (so the same bits as if the step had written them).
+    pub fn motor_outputs(&self) -> Vec<MotorOutput> {
+        let mut out = Vec::new();
+        self.motor_outputs_into(&mut out);
+        out
+    }
+
+    /// [`Self::motor_outputs`] into `out` (replacing what it held).
+    pub fn motor_outputs_into(&self, out: &mut Vec<MotorOutput>) {
+        out.clear();
+        match &self.outputs_at {
+            None => out.extend_from_slice(&self.outputs),
+            Some(s) => {
+                out.resize(self.outputs.len(), MotorOutput::default());
+                self.model.outputs_at(s, &self.held, out);
+            }
+        }
+    }
+
+    /// Finds the last step's outputs now and keeps them (before what they
+    /// depend on, the model or what was held, changes).
+    fn keep_outputs(&mut self) {
+        if let Some(s) = self.outputs_at.take() {
+            self.model.outputs_at(&s, &self.held, &mut self.outputs);
+        }
     }
 
     /// The actual motor speeds, rpm.
@@ -229,6 +263,7 @@ impl Simulator {
     /// and returns the total motor wrench in body axes.
     pub fn evaluate(&mut self, inputs: &Inputs) -> Wrench {
         self.hold(inputs);
+        self.outputs_at = None;
         let s = self.state;
         let air_body = s.nav_from_body.inverse() * (s.velocity_nav_m_s - self.env.wind_nav_m_s);
         self.model
@@ -243,9 +278,7 @@ impl Simulator {
         let s0 = self.state;
         let ks0 = KState::from(s0);
         let stage = |d: &Deriv, k: f64| State::from(kernel::advanced(&ks0, &KDeriv::from(*d), k));
-        let k1 = self
-            .model
-            .derivative_first(&s0, &mut self.held, &mut self.outputs);
+        let k1 = self.model.derivative_first(&s0, &mut self.held);
         let k2 = self
             .model
             .derivative_quiet(&stage(&k1, 0.5 * dt), &self.held);
@@ -286,6 +319,7 @@ impl Simulator {
             }
         }
         self.step_index += 1;
+        self.outputs_at = Some(self.state);
         self.state = s;
     }
 

@@ -89,7 +89,7 @@ impl Flight {
     }
 
     /// Each motor's output at the current state and inputs.
-    pub fn motor_outputs(&self) -> &[MotorOutput] {
+    pub fn motor_outputs(&self) -> Vec<MotorOutput> {
         self.sim.motor_outputs()
     }
 

@@ -174,7 +174,7 @@ impl LiveSim {
     }
 
     /// Each motor's output at the current state.
-    pub fn motor_outputs(&self) -> &[MotorOutput] {
+    pub fn motor_outputs(&self) -> Vec<MotorOutput> {
         self.main.motor_outputs()
     }
 

@@ -31,7 +31,7 @@ pub fn motor_speeds_ui(
             live.trim();
             *config = live.config.clone();
         }
-        let now: Vec<crate::physics::MotorOutput> = live.motor_outputs().to_vec();
+        let now: Vec<crate::physics::MotorOutput> = live.motor_outputs();
         let reading = |ui: &mut egui::Ui, i: usize| {
             if let Some(o) = now.get(i) {
                 // One piece: it goes under the slider whole when the row is full.

@@ -29,7 +29,7 @@ pub fn build_mesh(live: &LiveSim, opts: &SceneOptions) -> scene::Mesh {
         &mut mesh,
         live.vehicle(),
         state,
-        live.motor_outputs(),
+        &live.motor_outputs(),
         opts,
         None,
     );
@@ -44,7 +44,7 @@ pub fn build_mesh(live: &LiveSim, opts: &SceneOptions) -> scene::Mesh {
             &mut mesh,
             g.vehicle(),
             &s,
-            g.motor_outputs(),
+            &g.motor_outputs(),
             opts,
             Some(tint),
         );
