@@ -295,7 +295,13 @@ impl Simulator {
     /// the batched simulator): the motor lag, the step count, the checks.
     pub(crate) fn finish_step(&mut self, s: State, inputs: &Inputs) -> Result<(), ModelError> {
         self.advance_to(s, inputs);
-        self.check()
+        // The batch's side-by-side test first: a yes passes the check below
+        // (a third of its instructions), a no runs it, for its message.
+        if kernel::within_limits(&KState::from(s)) {
+            Ok(())
+        } else {
+            self.check()
+        }
     }
 
     /// [`Self::finish_step`] without the checks: the motor lag, the step
