@@ -108,6 +108,14 @@ fn table_pieces_equal_the_bilinear_lookup_with_edges_held() {
     }
 }
 
+/// The default air with a steady wind, m/s (navigation axes).
+fn windy(wind_nav_m_s: DVec3) -> Environment {
+    Environment {
+        wind_nav_m_s,
+        ..Environment::default()
+    }
+}
+
 fn vehicles() -> Vec<Vehicle> {
     let prop = table();
     let mut out: Vec<Vehicle> = Preset::ALL.iter().map(|p| p.vehicle(&prop)).collect();
@@ -122,10 +130,7 @@ fn vehicles() -> Vec<Vehicle> {
 
 #[test]
 fn fused_map_equals_the_per_motor_terms() {
-    let env = Environment {
-        wind_nav_m_s: DVec3::new(1.0, -2.0, 0.5),
-        ..Environment::default()
-    };
+    let env = windy(DVec3::new(1.0, -2.0, 0.5));
     let mut rng = Rng(11);
     let mut used = 0;
     for v in vehicles() {
@@ -236,10 +241,7 @@ fn a_stage_quaternion_off_unit_rotates_as_its_normalised_self() {
     // rotation too: scaling q changes no force, moment or acceleration
     // (before this was honoured, a 1 % longer q pushed about 2 % harder),
     // and scales the attitude rate `0.5 q (0, w)` with it.
-    let env = Environment {
-        wind_nav_m_s: DVec3::new(3.0, -1.0, 0.5),
-        ..Environment::default()
-    };
+    let env = windy(DVec3::new(3.0, -1.0, 0.5));
     let mut rng = Rng(23);
     for v in vehicles() {
         let model = Model::new(&v, &env);
@@ -289,10 +291,7 @@ fn a_steps_motor_outputs_are_the_table_at_each_motors_j_where_it_started() {
     // J from that state's airspeed along each motor's axis, CT and CP from
     // the table there, thrust and torque from them; and a change of vehicle
     // (which drops what the step held) keeps them.
-    let env = Environment {
-        wind_nav_m_s: DVec3::new(2.0, -1.0, 0.3),
-        ..Environment::default()
-    };
+    let env = windy(DVec3::new(2.0, -1.0, 0.3));
     let mut rng = Rng(31);
     let mut checked = 0;
     for v in vehicles() {
