@@ -367,7 +367,7 @@ impl Group {
             fused.sum.moment0_body_n_m,
         );
         put3(&mut self.sum.momentum_body, l, fused.sum.momentum_body);
-        let b = sim.model.body();
+        let b = &sim.model.body;
         self.body.inv_mass_per_kg.0[l] = b.inv_mass_per_kg;
         put3(&mut self.body.inertia_kg_m2, l, b.inertia_kg_m2);
         put3(&mut self.body.inv_inertia, l, b.inv_inertia);

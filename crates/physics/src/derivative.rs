@@ -12,20 +12,6 @@ use crate::kernel::{self, Body, KDeriv, KState, Rotation};
 use crate::lanes::V3;
 
 impl Model {
-    /// The body's constants as the kernel takes them.
-    #[inline(always)]
-    pub(crate) fn body(&self) -> Body<f64> {
-        Body {
-            inv_mass_per_kg: self.inv_mass_per_kg,
-            inertia_kg_m2: self.inertia_kg_m2.into(),
-            inv_inertia: self.inv_inertia.into(),
-            gravity_m_s2: self.gravity_m_s2,
-            wind_nav_m_s: self.wind_nav_m_s.into(),
-            drag_linear: self.drag_linear,
-            drag_quadratic: self.drag_quadratic,
-        }
-    }
-
     /// The derivative at the start of a step (the first RK4 stage): moves
     /// each motor to the table's piece around its J here if it left it,
     /// rebuilds the fused map if a speed or a piece changed, and uses it if
@@ -34,7 +20,7 @@ impl Model {
     #[inline]
     pub fn derivative_first(&self, s: &State, held: &mut Held) -> Deriv {
         let ks = KState::from(*s);
-        let body = self.body();
+        let body = &self.body;
         let (body_from_nav, air) = kernel::body_air(&ks, body.wind_nav_m_s);
         let (air_body, w) = (DVec3::from(air), s.rate_body_rad_s);
         let mut motors = None;
@@ -55,7 +41,7 @@ impl Model {
             Some(m) => m,
             None => self.motor_wrench_impl(held, air_body, w, &mut Quiet),
         };
-        self.rigid_body(&ks, &body, &body_from_nav, air, motors, held, &mut Quiet)
+        self.rigid_body(&ks, body, &body_from_nav, air, motors, held, &mut Quiet)
     }
 
     /// Each motor's output at state `s` under `held` (after the first stage
@@ -63,7 +49,7 @@ impl Model {
     /// the per-motor terms at the body airspeed the stage found, so the
     /// outputs of the model the step used, bit for bit.
     pub(crate) fn outputs_at(&self, s: &State, held: &Held, outputs: &mut [MotorOutput]) {
-        let (_, air) = kernel::body_air(&KState::from(*s), self.wind_nav_m_s.into());
+        let (_, air) = kernel::body_air(&KState::from(*s), self.body.wind_nav_m_s);
         self.motor_wrench_impl(held, air.into(), s.rate_body_rad_s, &mut Outputs(outputs));
     }
 
@@ -72,7 +58,7 @@ impl Model {
     #[inline]
     pub fn derivative_quiet(&self, s: &State, held: &Held) -> Deriv {
         let ks = KState::from(*s);
-        let body = self.body();
+        let body = &self.body;
         let (body_from_nav, air) = kernel::body_air(&ks, body.wind_nav_m_s);
         let (air_body, w) = (DVec3::from(air), s.rate_body_rad_s);
         let fused = if held.fused_current {
@@ -84,7 +70,7 @@ impl Model {
             Some(m) => m,
             None => self.motor_wrench_impl(held, air_body, w, &mut Quiet),
         };
-        self.rigid_body(&ks, &body, &body_from_nav, air, motors, held, &mut Quiet)
+        self.rigid_body(&ks, body, &body_from_nav, air, motors, held, &mut Quiet)
     }
 
     /// The derivative at `s` by the per-motor terms only (no fused map), writing each motor's output.
@@ -102,10 +88,10 @@ impl Model {
     #[inline(always)]
     pub(crate) fn derivative_impl<S: Sink>(&self, s: &State, held: &Held, sink: &mut S) -> Deriv {
         let ks = KState::from(*s);
-        let body = self.body();
+        let body = &self.body;
         let (body_from_nav, air) = kernel::body_air(&ks, body.wind_nav_m_s);
         let motors = self.motor_wrench_impl(held, air.into(), s.rate_body_rad_s, sink);
-        self.rigid_body(&ks, &body, &body_from_nav, air, motors, held, sink)
+        self.rigid_body(&ks, body, &body_from_nav, air, motors, held, sink)
     }
 
     /// The derivative of a state given its attitude matrix, body airspeed and

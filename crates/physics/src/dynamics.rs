@@ -6,6 +6,7 @@ use glam::{DQuat, DVec3};
 
 use crate::axes::PerAxis;
 use crate::fused::FusedMotors;
+use crate::kernel::Body;
 
 use crate::propeller::{Coefficients, LinearSegment, PropellerKind, PropellerTable, RpmBracket};
 use crate::vehicle::{Environment, Vehicle};
@@ -140,14 +141,10 @@ pub(crate) struct MotorHeld {
 #[derive(Clone, Debug)]
 pub(crate) struct Model {
     pub motors: Vec<MotorModel>,
-    /// 1 / mass, 1/kg (a multiply per stage instead of three divisions).
-    pub inv_mass_per_kg: f64,
-    pub inertia_kg_m2: DVec3,
-    pub inv_inertia: DVec3,
-    pub gravity_m_s2: f64,
-    pub wind_nav_m_s: DVec3,
-    pub drag_linear: f64,
-    pub drag_quadratic: f64,
+    /// The rigid body's constants as the integrator's kernel takes them
+    /// (1 / mass, inertia and its inverse, gravity, wind, body drag), found
+    /// once so that no stage copies them together.
+    pub body: Body<f64>,
     pub rotor_drag: f64,
 }
 
@@ -202,13 +199,16 @@ impl Model {
             .collect();
         Self {
             motors,
-            inv_mass_per_kg: vehicle.mass_kg.recip(),
-            inertia_kg_m2: vehicle.inertia_kg_m2,
-            inv_inertia: vehicle.inertia_kg_m2.recip(),
-            gravity_m_s2: env.gravity_m_s2,
-            wind_nav_m_s: env.wind_nav_m_s,
-            drag_linear: vehicle.options.drag_linear_n_per_m_s,
-            drag_quadratic: vehicle.options.drag_quadratic_n_per_m2_s2,
+            body: Body {
+                // 1 / mass: a multiply per stage instead of three divisions.
+                inv_mass_per_kg: vehicle.mass_kg.recip(),
+                inertia_kg_m2: vehicle.inertia_kg_m2.into(),
+                inv_inertia: vehicle.inertia_kg_m2.recip().into(),
+                gravity_m_s2: env.gravity_m_s2,
+                wind_nav_m_s: env.wind_nav_m_s.into(),
+                drag_linear: vehicle.options.drag_linear_n_per_m_s,
+                drag_quadratic: vehicle.options.drag_quadratic_n_per_m2_s2,
+            },
             rotor_drag: vehicle.options.rotor_drag_n_per_m_s_per_rev_s,
         }
     }
@@ -254,7 +254,8 @@ impl Model {
     /// Finds each table motor's linear piece around its J at state `s` (call
     /// after [`Self::hold`], once per step).
     pub fn update_segments(&self, s: &State, held: &mut Held) {
-        let air_body = s.nav_from_body.inverse() * (s.velocity_nav_m_s - self.wind_nav_m_s);
+        let air_body =
+            s.nav_from_body.inverse() * (s.velocity_nav_m_s - DVec3::from(self.body.wind_nav_m_s));
         self.update_segments_at(air_body, s.rate_body_rad_s, held);
     }
 

@@ -210,23 +210,33 @@ impl Simulator {
         &self.motor_rpm
     }
 
+    /// Holds `inputs` for the next step: the motor speeds they command and
+    /// what those speeds give ([`Model::hold`]), and the disturbances.
+    #[inline]
     pub(crate) fn hold(&mut self, inputs: &Inputs) {
-        let n = self.motor_rpm.len();
         // Set only with no motor lag (below), and cleared when the vehicle changes.
-        if self.held_command_current {
-            if let Some(rpm) = inputs.rpm.get(..n) {
-                let same = rpm
-                    .iter()
-                    .zip(&self.held_command_bits)
-                    .all(|(r, b)| r.to_bits() == *b);
-                if same {
-                    // What the full path below would do with these commands.
-                    self.held.force_dist_body_n = inputs.force_dist_body_n;
-                    self.held.torque_dist_body_n_m = inputs.torque_dist_body_n_m;
-                    return;
-                }
-            }
+        if self.held_command_current && self.same_commands(&inputs.rpm) {
+            // What the full path would do with these commands.
+            self.held.force_dist_body_n = inputs.force_dist_body_n;
+            self.held.torque_dist_body_n_m = inputs.torque_dist_body_n_m;
+            return;
         }
+        self.hold_anew(inputs);
+    }
+
+    /// Whether `rpm` commands every motor, bit for bit, what `held` was found for.
+    #[inline]
+    fn same_commands(&self, rpm: &[f64]) -> bool {
+        rpm.get(..self.motor_rpm.len()).is_some_and(|rpm| {
+            rpm.iter()
+                .zip(&self.held_command_bits)
+                .all(|(r, b)| r.to_bits() == *b)
+        })
+    }
+
+    /// [`Self::hold`] when the commands changed (or may have).
+    fn hold_anew(&mut self, inputs: &Inputs) {
+        let n = self.motor_rpm.len();
         if inputs.rpm.len() < n {
             // Missing commands mean a stopped motor.
             let mut rpm = inputs.rpm.clone();
