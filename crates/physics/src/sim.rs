@@ -301,12 +301,13 @@ impl Simulator {
         self.finish_step(s, inputs)
     }
 
-    /// Ends a step at the new state `s` (from [`Self::step`], or a lane of
-    /// the batched simulator): the motor lag, the step count, the checks.
+    /// Ends a step at the new state `s` (from [`Self::step`]): the motor
+    /// lag, the step count, the checks.
     pub(crate) fn finish_step(&mut self, s: State, inputs: &Inputs) -> Result<(), ModelError> {
         self.advance_to(s, inputs);
-        // The batch's side-by-side test first: a yes passes the check below
-        // (a third of its instructions), a no runs it, for its message.
+        // The batch's side-by-side test first (about a third of the full
+        // check's instructions): a yes means the full check passes; a no
+        // runs it, for its message.
         if kernel::within_limits(&KState::from(s)) {
             Ok(())
         } else {
@@ -315,7 +316,8 @@ impl Simulator {
     }
 
     /// [`Self::finish_step`] without the checks: the motor lag, the step
-    /// count and the new state (the batched simulator checks its lanes side
+    /// count, the state the step started at (where [`Self::motor_outputs`]
+    /// finds its outputs) and the new state (the batched simulator checks its lanes side
     /// by side, [`crate::kernel::within_limits`], and calls [`Self::check`]
     /// only for a lane that may fail).
     pub(crate) fn advance_to(&mut self, s: State, inputs: &Inputs) {
