@@ -169,7 +169,10 @@ test('open-loop flight that tumbles pauses, and Back to trim brings it home', as
 });
 
 test('a copied share link carries the flight mode, compared presets, camera and open sections', async () => {
-  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', trim: true, reset: true, paused: false, stabilised: true, compare: ['normal', 'dihedral'] }));
+  // Paused: the camera follows the vehicle, and the link carries its target,
+  // so a flying vehicle (drifting by 1e-13 m at trim) would change the link
+  // between the copy and the comparison below.
+  await page.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', trim: true, reset: true, paused: true, stabilised: true, compare: ['normal', 'dihedral'] }));
   await openSection('Share and keep');
   await click('Copy share link');
   const s = await until('the copy is confirmed', (s) => (s.info || '').includes('share link copied'));
