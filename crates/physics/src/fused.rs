@@ -22,6 +22,7 @@ use glam::DVec3;
 use crate::dynamics::{Held, Model, PropModel, Wrench};
 use crate::kernel::{self, MotorMap, MotorSum};
 use crate::lanes::V3;
+use crate::packed::PackedMotors;
 use crate::propeller::LinearSegment;
 
 /// Where the next map's [`FusedMotors::id`] comes from.
@@ -37,6 +38,8 @@ pub(crate) struct FusedMotors {
     /// Unique to each build of a map in this process (0: never built), so
     /// that a copy of it (the batched simulator's lanes) knows when it is stale.
     pub(crate) id: u64,
+    /// The same map laid out for the one-vehicle step ([`crate::packed`]).
+    pub(crate) packed: PackedMotors,
 }
 
 impl Default for FusedMotors {
@@ -51,6 +54,7 @@ impl Default for FusedMotors {
             },
             usable: false,
             id: 0,
+            packed: PackedMotors::default(),
         }
     }
 }
@@ -106,6 +110,7 @@ impl FusedMotors {
             moment0_body_n_m: moment0.into(),
             momentum_body: momentum.into(),
         };
+        self.packed.rebuild(&self.motors, &self.sum);
     }
 
     /// The motors' wrench at body airspeed `air_body_m_s` and rates

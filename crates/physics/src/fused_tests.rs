@@ -354,3 +354,87 @@ fn a_steps_motor_outputs_are_the_table_at_each_motors_j_where_it_started() {
     }
     assert!(checked > 1000, "{checked}");
 }
+
+/// The packed step (x, y and z side by side, [`crate::packed`]) gives the
+/// kernel's stages' bits wherever it holds, by both instruction sets, and
+/// declines where a J leaves its piece (the simulator then takes the
+/// stages): vehicles of three to eight motors, wind, body drag and
+/// disturbances, over flights that move the pieces.
+#[test]
+fn the_packed_step_gives_the_stages_bits() {
+    use crate::pack::Portable;
+    let mut rng = Rng(23);
+    let (mut packed, mut declined) = (0, 0);
+    for (n, mut v) in vehicles().into_iter().enumerate() {
+        if n % 2 == 1 {
+            v.options.drag_linear_n_per_m_s = 0.07;
+            v.options.drag_quadratic_n_per_m2_s2 = 0.013;
+        }
+        let env = windy(rng.vec(3.0));
+        let mut sim = Simulator::new(v.clone(), env, 0.002).unwrap();
+        for flight in 0..6 {
+            let mut rpm = rng.speeds(v.motors.len());
+            sim.reset(rng.state(), &rpm);
+            for step in 0..150 {
+                if step % 40 == 0 {
+                    rpm = rng.speeds(v.motors.len());
+                }
+                let inputs = Inputs {
+                    rpm: rpm.clone(),
+                    force_dist_body_n: if flight % 2 == 0 {
+                        rng.vec(0.5)
+                    } else {
+                        DVec3::ZERO
+                    },
+                    torque_dist_body_n_m: rng.vec(0.02),
+                };
+                let mut by_stages = sim.clone();
+                by_stages.hold(&inputs);
+                let kernel = by_stages.step_by_stages(&inputs);
+                sim.hold(&inputs);
+                let applies = sim.held.fused_current && sim.held.fused.usable;
+                let portable = applies.then(|| sim.packed_step_by(Portable)).flatten();
+                #[cfg(target_arch = "x86_64")]
+                if let Some(v3) = pulp::x86::V3::try_new().filter(|_| applies) {
+                    let avx = sim.packed_step_by(crate::pack::Avx(v3));
+                    assert_eq!(avx.map(bits), portable.map(bits), "vehicle {n} step {step}");
+                }
+                match portable {
+                    Some(s) => {
+                        packed += 1;
+                        assert_eq!(bits(s), bits(by_stages.state), "vehicle {n} step {step}");
+                    }
+                    None => declined += 1,
+                }
+                let stepped = sim.step(&inputs);
+                assert_eq!(stepped.is_ok(), kernel.is_ok());
+                assert_eq!(
+                    bits(sim.state),
+                    bits(by_stages.state),
+                    "vehicle {n} step {step}"
+                );
+                if stepped.is_err() {
+                    break;
+                }
+            }
+        }
+    }
+    assert!(
+        packed > 2500 && declined > 200,
+        "{packed} packed, {declined} declined"
+    );
+}
+
+/// A state's numbers as bits (so that -0 and NaN compare too).
+fn bits(s: State) -> [u64; 13] {
+    let (p, v, q, w) = (
+        s.position_nav_m,
+        s.velocity_nav_m_s,
+        s.nav_from_body,
+        s.rate_body_rad_s,
+    );
+    [
+        p.x, p.y, p.z, v.x, v.y, v.z, q.x, q.y, q.z, q.w, w.x, w.y, w.z,
+    ]
+    .map(f64::to_bits)
+}

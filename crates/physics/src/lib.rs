@@ -32,6 +32,8 @@ pub(crate) mod lanes;
 pub mod mixer;
 pub mod moments;
 pub mod names;
+pub(crate) mod pack;
+pub(crate) mod packed;
 pub mod presets;
 pub mod propeller;
 pub mod run;

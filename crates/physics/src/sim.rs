@@ -65,6 +65,41 @@ pub struct Simulator {
     /// batch's step); cleared by anything that changes the speeds or the model.
     held_command_bits: [u64; HELD_COMMANDS],
     held_command_current: bool,
+    /// The widest SIMD instructions this CPU has (found once), for the
+    /// packed step; AVX2, where it has it.
+    arch: pulp::Arch,
+    #[cfg(target_arch = "x86_64")]
+    avx: Option<pulp::x86::V3>,
+}
+
+/// [`crate::packed::step`] compiled for an instruction set: AVX2 by
+/// [`crate::pack::Avx`] where the CPU has it, else the array layout
+/// ([`crate::pack::Portable`]) for what pulp dispatches to (SSE2; wasm
+/// SIMD in the browser). None fuses a multiply and an add, so all give the
+/// same bits.
+struct PackedStep<'a, K> {
+    k: K,
+    body: &'a kernel::Body<f64>,
+    held: &'a Held,
+    s0: &'a State,
+    dt_s: f64,
+}
+
+impl<K: crate::pack::Pack> pulp::WithSimd for PackedStep<'_, K> {
+    type Output = Option<State>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let dist = (self.held.force_dist_body_n, self.held.torque_dist_body_n_m);
+        crate::packed::step(
+            self.k,
+            self.body,
+            &self.held.fused.packed,
+            self.s0,
+            dist,
+            self.dt_s,
+        )
+    }
 }
 
 impl Simulator {
@@ -94,6 +129,9 @@ impl Simulator {
             outputs_at: None,
             held_command_bits: [0; HELD_COMMANDS],
             held_command_current: false,
+            arch: pulp::Arch::new(),
+            #[cfg(target_arch = "x86_64")]
+            avx: pulp::x86::V3::try_new(),
         })
     }
 
@@ -284,6 +322,19 @@ impl Simulator {
     /// then renormalises the attitude quaternion.
     pub fn step(&mut self, inputs: &Inputs) -> Result<(), ModelError> {
         self.hold(inputs);
+        if self.held.fused_current && self.held.fused.usable {
+            // Every stage by the fused map, x, y and z side by side: the
+            // same bits as the stages below, where every J stays on its piece.
+            if let Some(s) = self.packed_step() {
+                return self.finish_step(s, inputs);
+            }
+        }
+        self.step_by_stages(inputs)
+    }
+
+    /// [`Self::step`] by the kernel's four stages, after [`Self::hold`]:
+    /// the first stage moves each motor to the table's piece around its J.
+    pub(crate) fn step_by_stages(&mut self, inputs: &Inputs) -> Result<(), ModelError> {
         let dt = self.dt_s;
         let s0 = self.state;
         let ks0 = KState::from(s0);
@@ -299,6 +350,45 @@ impl Simulator {
         let k = [k1, k2, k3, k4].map(KDeriv::from);
         let s = State::from(kernel::rk4_sum(&ks0, k.each_ref(), dt / 6.0));
         self.finish_step(s, inputs)
+    }
+
+    /// [`crate::packed::step`] from the current state by `k`'s
+    /// instructions (not compiled for them), after [`Self::hold`].
+    #[cfg(test)]
+    pub(crate) fn packed_step_by<K: crate::pack::Pack>(&self, k: K) -> Option<State> {
+        let dist = (self.held.force_dist_body_n, self.held.torque_dist_body_n_m);
+        let packed = &self.held.fused.packed;
+        crate::packed::step(k, &self.model.body, packed, &self.state, dist, self.dt_s)
+    }
+
+    /// The step by [`crate::packed`], or `None` where a J leaves its piece
+    /// (call after [`Self::hold`], with a current fused map that applies).
+    #[inline]
+    pub(crate) fn packed_step(&self) -> Option<State> {
+        let (body, held, s0, dt_s) = (&self.model.body, &self.held, &self.state, self.dt_s);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = self.avx {
+            let k = crate::pack::Avx(v3);
+            let step = PackedStep {
+                k,
+                body,
+                held,
+                s0,
+                dt_s,
+            };
+            return v3.vectorize(
+                #[inline(always)]
+                || pulp::WithSimd::with_simd(step, v3),
+            );
+        }
+        let k = crate::pack::Portable;
+        self.arch.dispatch(PackedStep {
+            k,
+            body,
+            held,
+            s0,
+            dt_s,
+        })
     }
 
     /// Ends a step at the new state `s` (from [`Self::step`]): the motor
