@@ -62,6 +62,9 @@ struct Chunk {
     per_j: [(P, P); MOTORS_PER_CHUNK],
     /// How many of the four lanes are motors.
     len: usize,
+    /// Whether every motor's piece lies between its floor and ceiling, so
+    /// that a J on its piece is its own clamp.
+    interior: bool,
 }
 
 impl Default for PackedMotors {
@@ -97,6 +100,9 @@ impl PackedMotors {
                 },
                 per_j: [(zero, zero); MOTORS_PER_CHUNK],
                 len: group.len(),
+                interior: group
+                    .iter()
+                    .all(|m| m.j_lo >= m.j_floor && m.j_hi <= m.j_ceil),
             };
             for (l, m) in group.iter().enumerate() {
                 let put = |dst: &mut V3<P>, v: V3<f64>| {
@@ -216,7 +222,13 @@ fn fused_wrench<K: Pack>(k: K, m: &PackedMotors, air: K::V, rate: K::V) -> Optio
         let v_axial = k.add(dot(&air3, &map.dir_body), dot(&rate3, &map.r_cross_d));
         let j = k.mul(v_axial, k.load(&map.inv_n_d));
         inside &= k.all(k.within(j, k.load(&map.j_lo), k.load(&map.j_hi)));
-        let x = k.clamp(j, k.load(&map.j_floor), k.load(&map.j_ceil));
+        // Where J is on an interior piece it is its own clamp, bit for bit
+        // (and where it is off its piece the wrench is not used).
+        let x = if c.interior {
+            j
+        } else {
+            k.clamp(j, k.load(&map.j_floor), k.load(&map.j_ceil))
+        };
         let xs = [
             k.lane::<0>(x),
             k.lane::<1>(x),
