@@ -176,21 +176,10 @@ impl Group {
     fn new(first: usize, motors: usize) -> Self {
         let z = L::splat(0.0);
         let z3 = V3::new(z, z, z);
-        let map = MotorMap {
-            dir_body: z3,
-            r_cross_d: z3,
-            inv_n_d: z,
-            j_lo: z,
-            j_hi: z,
-            j_floor: z,
-            j_ceil: z,
-            force_per_j_n: z3,
-            moment_per_j_n_m: z3,
-        };
         Self {
             first,
             len: 1,
-            motors: vec![map; motors],
+            motors: vec![MotorMap::zero(); motors],
             sum: MotorSum {
                 force0_body_n: z3,
                 moment0_body_n_m: z3,

@@ -32,6 +32,23 @@ pub(crate) struct MotorMap<T> {
 }
 
 impl<T: Lane> MotorMap<T> {
+    /// Every number zero (a motor that is not there).
+    #[inline]
+    pub fn zero() -> Self {
+        let z = T::splat(0.0);
+        let z3 = V3::new(z, z, z);
+        Self {
+            dir_body: z3,
+            r_cross_d: z3,
+            inv_n_d: z,
+            j_lo: z,
+            j_hi: z,
+            j_floor: z,
+            j_ceil: z,
+            force_per_j_n: z3,
+            moment_per_j_n_m: z3,
+        }
+    }
     /// The motor's axial airspeed V, m/s, and advance ratio J at a body
     /// airspeed and rates: `V = (v_b + w x r - wind_b) . d` with
     /// `(w x r) . d = w . (r x d)` (eq. 12, corrected), `J = V / (n D)` (eq. 7).

@@ -26,7 +26,7 @@ pub(crate) trait Pack: Copy {
     fn yzx(self, v: Self::V) -> Self::V;
     /// `(z, x, y, _)`.
     fn zxy(self, v: Self::V) -> Self::V;
-    /// `lo <= j <= hi` (no where any is NaN).
+    /// `lo <= j <= hi` (false where any is NaN).
     fn within(self, j: Self::V, lo: Self::V, hi: Self::V) -> Self::M;
     /// Whether every lane says yes.
     fn all(self, m: Self::M) -> bool;

@@ -6,7 +6,7 @@
 //! Every number is found by the same operations, on the same operands, in
 //! the same order as [`crate::kernel`] finds it for `f64` (each function
 //! below names the one it follows), so a step here gives the bits of the
-//! kernel's step, on every machine (tests below, and the byte-for-byte
+//! kernel's step, on every machine (`fused_tests.rs`, and the byte-for-byte
 //! replay logs). Only the layout differs: `(x, y, z)` in lanes 0 to 2, so
 //! that `a + b` of two vectors is one instruction instead of three. Where
 //! the kernel subtracts, the lanes may add the negated product instead: in
@@ -26,7 +26,7 @@ use glam::{DQuat, DVec3};
 use crate::dynamics::State;
 use crate::kernel::{Body, MotorMap, MotorSum};
 use crate::lanes::{Lanes, V3};
-pub(crate) use crate::pack::Pack;
+use crate::pack::Pack;
 
 /// Four f64 as stored: a vector's x, y, z (and an unused 0), a
 /// quaternion's x, y, z, w, or four motors' numbers.
@@ -84,20 +84,9 @@ impl PackedMotors {
     pub(crate) fn rebuild(&mut self, motors: &[MotorMap<f64>], sum: &MotorSum<f64>) {
         self.chunks.clear();
         let zero = Lanes([0.0; 4]);
-        let z3 = V3::new(zero, zero, zero);
         for group in motors.chunks(MOTORS_PER_CHUNK) {
             let mut c = Chunk {
-                map: MotorMap {
-                    dir_body: z3,
-                    r_cross_d: z3,
-                    inv_n_d: zero,
-                    j_lo: zero,
-                    j_hi: zero,
-                    j_floor: zero,
-                    j_ceil: zero,
-                    force_per_j_n: z3,
-                    moment_per_j_n_m: z3,
-                },
+                map: MotorMap::zero(),
                 per_j: [(zero, zero); MOTORS_PER_CHUNK],
                 len: group.len(),
                 interior: group

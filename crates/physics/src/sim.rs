@@ -85,11 +85,9 @@ struct PackedStep<'a, K> {
     dt_s: f64,
 }
 
-impl<K: crate::pack::Pack> pulp::WithSimd for PackedStep<'_, K> {
-    type Output = Option<State>;
-
+impl<K: crate::pack::Pack> PackedStep<'_, K> {
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+    fn run(self) -> Option<State> {
         let dist = (self.held.force_dist_body_n, self.held.torque_dist_body_n_m);
         crate::packed::step(
             self.k,
@@ -99,6 +97,15 @@ impl<K: crate::pack::Pack> pulp::WithSimd for PackedStep<'_, K> {
             dist,
             self.dt_s,
         )
+    }
+}
+
+impl<K: crate::pack::Pack> pulp::WithSimd for PackedStep<'_, K> {
+    type Output = Option<State>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        self.run()
     }
 }
 
@@ -356,39 +363,34 @@ impl Simulator {
     /// instructions (not compiled for them), after [`Self::hold`].
     #[cfg(test)]
     pub(crate) fn packed_step_by<K: crate::pack::Pack>(&self, k: K) -> Option<State> {
-        let dist = (self.held.force_dist_body_n, self.held.torque_dist_body_n_m);
-        let packed = &self.held.fused.packed;
-        crate::packed::step(k, &self.model.body, packed, &self.state, dist, self.dt_s)
+        self.packed_by(k).run()
+    }
+
+    /// The packed step from the current state by `k`.
+    #[inline(always)]
+    fn packed_by<K>(&self, k: K) -> PackedStep<'_, K> {
+        PackedStep {
+            k,
+            body: &self.model.body,
+            held: &self.held,
+            s0: &self.state,
+            dt_s: self.dt_s,
+        }
     }
 
     /// The step by [`crate::packed`], or `None` where a J leaves its piece
     /// (call after [`Self::hold`], with a current fused map that applies).
     #[inline]
     pub(crate) fn packed_step(&self) -> Option<State> {
-        let (body, held, s0, dt_s) = (&self.model.body, &self.held, &self.state, self.dt_s);
         #[cfg(target_arch = "x86_64")]
         if let Some(v3) = self.avx {
-            let k = crate::pack::Avx(v3);
-            let step = PackedStep {
-                k,
-                body,
-                held,
-                s0,
-                dt_s,
-            };
+            let step = self.packed_by(crate::pack::Avx(v3));
             return v3.vectorize(
                 #[inline(always)]
-                || pulp::WithSimd::with_simd(step, v3),
+                || step.run(),
             );
         }
-        let k = crate::pack::Portable;
-        self.arch.dispatch(PackedStep {
-            k,
-            body,
-            held,
-            s0,
-            dt_s,
-        })
+        self.arch.dispatch(self.packed_by(crate::pack::Portable))
     }
 
     /// Ends a step at the new state `s` (from [`Self::step`]): the motor
