@@ -339,15 +339,7 @@ impl Group {
     fn copy_lane(&mut self, l: usize, sim: &Simulator) {
         let fused = &sim.held.fused;
         for (dst, src) in self.motors.iter_mut().zip(&fused.motors) {
-            put3(&mut dst.dir_body, l, src.dir_body);
-            put3(&mut dst.r_cross_d, l, src.r_cross_d);
-            dst.inv_n_d.0[l] = src.inv_n_d;
-            dst.j_lo.0[l] = src.j_lo;
-            dst.j_hi.0[l] = src.j_hi;
-            dst.j_floor.0[l] = src.j_floor;
-            dst.j_ceil.0[l] = src.j_ceil;
-            put3(&mut dst.force_per_j_n, l, src.force_per_j_n);
-            put3(&mut dst.moment_per_j_n_m, l, src.moment_per_j_n_m);
+            dst.put_lane(l, src);
         }
         put3(&mut self.sum.force0_body_n, l, fused.sum.force0_body_n);
         put3(

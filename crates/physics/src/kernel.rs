@@ -7,7 +7,7 @@
 //! [`crate::batch::BatchSimulator`] both step through these
 //! functions, so a lane of a batch gives the one-vehicle simulator's bits.
 
-use crate::lanes::{Lane, M3, Q4, V3};
+use crate::lanes::{Lane, Lanes, M3, Q4, V3};
 
 /// One motor's part of the fused map: its wrench is affine in its clamped J
 /// (see [`crate::fused`]).
@@ -56,6 +56,25 @@ impl<T: Lane> MotorMap<T> {
     pub fn advance_ratio(&self, air_body_m_s: V3<T>, rate_body_rad_s: V3<T>) -> (T, T) {
         let v_axial = air_body_m_s.dot(self.dir_body) + rate_body_rad_s.dot(self.r_cross_d);
         (v_axial, v_axial * self.inv_n_d)
+    }
+}
+
+impl<const N: usize> MotorMap<Lanes<N>> {
+    /// Writes one motor's map into lane `l` (the batch's lanes are
+    /// vehicles; the packed step's are motors).
+    pub fn put_lane(&mut self, l: usize, m: &MotorMap<f64>) {
+        let put3 = |dst: &mut V3<Lanes<N>>, v: V3<f64>| {
+            (dst.x.0[l], dst.y.0[l], dst.z.0[l]) = (v.x, v.y, v.z);
+        };
+        put3(&mut self.dir_body, m.dir_body);
+        put3(&mut self.r_cross_d, m.r_cross_d);
+        self.inv_n_d.0[l] = m.inv_n_d;
+        self.j_lo.0[l] = m.j_lo;
+        self.j_hi.0[l] = m.j_hi;
+        self.j_floor.0[l] = m.j_floor;
+        self.j_ceil.0[l] = m.j_ceil;
+        put3(&mut self.force_per_j_n, m.force_per_j_n);
+        put3(&mut self.moment_per_j_n_m, m.moment_per_j_n_m);
     }
 }
 

@@ -35,6 +35,12 @@ type P = Lanes<4>;
 /// Motors whose J one vector holds.
 const MOTORS_PER_CHUNK: usize = 4;
 
+/// `Q4::norm2`: `((x x + y y) + z z) + w w`.
+#[inline(always)]
+fn norm2([x, y, z, w]: [f64; 4]) -> f64 {
+    (x * x) + (y * y) + (z * z) + (w * w)
+}
+
 #[inline(always)]
 fn from_v3(v: V3<f64>) -> P {
     Lanes([v.x, v.y, v.z, 0.0])
@@ -56,7 +62,7 @@ pub(crate) struct PackedMotors {
 struct Chunk {
     /// Their J's terms and pieces, a lane per motor (a missing motor's lanes
     /// are zero: its J is then 0, on a piece from 0 to 0). The fields per
-    /// unit J are not used.
+    /// unit J are not used (`per_j` holds them, x, y and z side by side).
     map: MotorMap<P>,
     /// Each motor's force and moment per unit J.
     per_j: [(P, P); MOTORS_PER_CHUNK],
@@ -94,17 +100,7 @@ impl PackedMotors {
                     .all(|m| m.j_lo >= m.j_floor && m.j_hi <= m.j_ceil),
             };
             for (l, m) in group.iter().enumerate() {
-                let put = |dst: &mut V3<P>, v: V3<f64>| {
-                    (dst.x.0[l], dst.y.0[l], dst.z.0[l]) = (v.x, v.y, v.z);
-                };
-                let map = &mut c.map;
-                put(&mut map.dir_body, m.dir_body);
-                put(&mut map.r_cross_d, m.r_cross_d);
-                map.inv_n_d.0[l] = m.inv_n_d;
-                map.j_lo.0[l] = m.j_lo;
-                map.j_hi.0[l] = m.j_hi;
-                map.j_floor.0[l] = m.j_floor;
-                map.j_ceil.0[l] = m.j_ceil;
+                c.map.put_lane(l, m);
                 c.per_j[l] = (from_v3(m.force_per_j_n), from_v3(m.moment_per_j_n_m));
             }
             self.chunks.push(c);
@@ -160,7 +156,7 @@ impl<V: Copy> PRotation<V> {
         let [x, y, z, w] = k.get(q);
         // `Q4::norm2`, then `M3::from_quat_homogeneous`'s products and sums,
         // three at a time.
-        let n2 = (x * x) + (y * y) + (z * z) + (w * w);
+        let n2 = norm2([x, y, z, w]);
         let q2 = k.add(q, q);
         let [_, y2, z2, _] = k.get(q2);
         let [xx, yy, zz, _] = k.get(k.mul(q, q2));
@@ -344,7 +340,7 @@ pub(crate) fn step<K: Pack>(
     let along = |x: K::V, f: fn(&PDeriv<K::V>) -> K::V| k.get(k.add(x, k.scale(sum(f), sixth)));
     let [x, y, z, w] = along(s.attitude, |d| d.d_attitude);
     // `Q4::normalize`: `q (1 / sqrt(q . q))`.
-    let inv = 1.0 / ((x * x) + (y * y) + (z * z) + (w * w)).sqrt();
+    let inv = 1.0 / norm2([x, y, z, w]).sqrt();
     let vec = |a: [f64; 4]| DVec3::new(a[0], a[1], a[2]);
     Some(State {
         position_nav_m: vec(along(s.position, |d| d.d_position)),
