@@ -79,6 +79,39 @@ pub fn min_max(points: &[[f64; 2]], buckets: usize) -> Vec<[f64; 2]> {
     out
 }
 
+/// `points` (time-ordered) with each flat run cut to its two ends: a run is
+/// the points after one (its anchor) whose values lie within `tolerance` of
+/// the anchor's, and only its last point stays. Drawn, the line then departs
+/// from the samples by at most twice `tolerance`: with a quarter of a pixel's
+/// worth of value (the live plots), the same picture in far fewer segments
+/// where a quantity holds still, such as a hover (each segment is triangles
+/// that a software rasteriser sets up one by one). A tolerance of zero cuts
+/// only runs of equal values. A non-finite value (a gap) is no run's member.
+pub fn without_flat_runs(points: Vec<[f64; 2]>, tolerance: f64) -> Vec<[f64; 2]> {
+    let tolerance = if tolerance.is_finite() {
+        tolerance.max(0.0)
+    } else {
+        0.0
+    };
+    let mut out = Vec::with_capacity(points.len().min(64));
+    let mut i = 0;
+    while i < points.len() {
+        let anchor = points[i];
+        out.push(anchor);
+        let mut end = i + 1;
+        if anchor[1].is_finite() {
+            while end < points.len() && (points[end][1] - anchor[1]).abs() <= tolerance {
+                end += 1;
+            }
+            if end - 1 > i {
+                out.push(points[end - 1]);
+            }
+        }
+        i = end;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,6 +149,55 @@ mod tests {
                 .fold((f64::MAX, f64::MIN), |(a, b), q| (a.min(q[1]), b.max(q[1])))
         };
         assert_eq!(range(&d), range(&p));
+    }
+
+    #[test]
+    fn a_run_of_equal_values_keeps_its_ends() {
+        // Hover: constant, then a step, then constant again, with a gap.
+        let mut p = line(2400, |t| if t < 6.0 { 2.5 } else { -1.0 });
+        p[2000][1] = f64::NAN;
+        let d = without_flat_runs(min_max(&p, 100), 0.0);
+        let at = |t: f64| p[(t / 0.005).round() as usize];
+        // The first sample, the last bucket's pick before the step (buckets
+        // of 0.125 s here), the step's first sample, the same before the gap,
+        // the gap and the sample after it, and the last sample.
+        assert_eq!(d.len(), 7, "{d:?}");
+        assert_eq!(d[0], p[0]);
+        assert_eq!(d[1], at(5.875));
+        assert_eq!(d[2], at(6.0));
+        assert_eq!((d[3], d[5]), (at(9.875), p[2001]));
+        assert!(d[4][1].is_nan() && d[4][0] == p[2000][0]);
+        assert_eq!(d[6], p[2399]);
+        // A line that varies by more than the tolerance keeps every point.
+        let v = line(50, |t| t.sin());
+        assert_eq!(without_flat_runs(v.clone(), 1e-6), v);
+        assert_eq!(without_flat_runs(v.clone(), f64::NAN), v);
+    }
+
+    #[test]
+    fn a_run_within_the_tolerance_keeps_its_ends_and_stays_within_it() {
+        // A hover's last bits of noise, then a climb.
+        let p = line(2000, |t| {
+            if t < 5.0 {
+                1e-13 * (97.0 * t).sin()
+            } else {
+                t - 5.0
+            }
+        });
+        let tolerance = 1e-3;
+        let d = without_flat_runs(p.clone(), tolerance);
+        assert_eq!(d.first(), p.first());
+        assert_eq!(d.last(), p.last());
+        assert!(d.len() < 1010, "{}", d.len());
+        assert!(d.iter().all(|q| p.contains(q)));
+        // Every sample lies within twice the tolerance of the line drawn
+        // through the kept points.
+        for s in &p {
+            let k = d.partition_point(|q| q[0] <= s[0]).clamp(1, d.len() - 1);
+            let (a, b) = (d[k - 1], d[k]);
+            let drawn = a[1] + (b[1] - a[1]) * (s[0] - a[0]) / (b[0] - a[0]);
+            assert!((drawn - s[1]).abs() <= 2.0 * tolerance, "{s:?}: {drawn}");
+        }
     }
 
     #[test]

@@ -386,10 +386,12 @@ impl eframe::App for TiltlabApp {
 
         let window = ui.max_rect();
         let mut present = false;
-        egui::Panel::top("menu").show(ui, |ui| {
-            self.help
-                .menu_bar(ui, &mut self.lessons.list_open, &mut present)
-        });
+        egui::Panel::top("menu")
+            .frame(style::panel_frame(ui.style()))
+            .show(ui, |ui| {
+                self.help
+                    .menu_bar(ui, &mut self.lessons.list_open, &mut present)
+            });
         if present {
             if let Err(e) = platform::open_follower() {
                 self.live.notice = Some(e.to_string());
@@ -403,6 +405,7 @@ impl eframe::App for TiltlabApp {
         let width = ui.available_width();
         let (min, max) = (200.0_f32.min(0.45 * width), 0.45 * width);
         let mut side = egui::Panel::left("controls")
+            .frame(style::panel_frame(ui.style()))
             .resizable(true)
             .default_size(310.0_f32.min(max))
             .size_range(min..=max);
@@ -422,6 +425,7 @@ impl eframe::App for TiltlabApp {
         self.side_width.shown(max, side.width());
         let height = ui.available_height();
         let plots = egui::Panel::bottom("plots")
+            .frame(style::panel_frame(ui.style()))
             .resizable(true)
             .default_size(360.0_f32.min(0.45 * height))
             .size_range(200.0_f32.min(0.3 * height)..=0.7 * height)
@@ -479,6 +483,12 @@ impl eframe::App for TiltlabApp {
         if !self.live.paused {
             ui.ctx().request_repaint();
         }
+    }
+
+    /// The panels' own colour: the panels draw no fill of their own (see
+    /// [`style::panel_frame`]), so the frame's clear is their background.
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        style::clear_color(visuals)
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

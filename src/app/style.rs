@@ -54,3 +54,18 @@ pub fn fonts() -> egui::FontDefinitions {
     }
     fonts
 }
+
+/// The frame of the menu bar, the side panel and the plots' panel: egui's
+/// own, without its fill. The frame is cleared to the panels' colour
+/// ([`clear_color`]) before egui draws, so a fill would paint the same pixels
+/// again: on a machine without a GPU (SwiftShader, lavapipe) every pixel a
+/// frame covers costs, and these fills were 0.6 of the window's area, each
+/// pixel blended and textured (issue 13 part 5).
+pub fn panel_frame(style: &egui::Style) -> egui::Frame {
+    egui::Frame::side_top_panel(style).fill(egui::Color32::TRANSPARENT)
+}
+
+/// What eframe clears each frame to: the panels' fill, opaque.
+pub fn clear_color(visuals: &egui::Visuals) -> [f32; 4] {
+    visuals.panel_fill.to_opaque().to_normalized_gamma_f32()
+}

@@ -104,6 +104,44 @@ test('the frame is presented upright and in place', async () => {
   assert.equal(lines.edge, Math.round(side[2]) - 1, `the side panel's edge line at column ${lines.edge}, the panel ends at ${side[2]}`);
 });
 
+// The panels draw no fill of their own and the 3D view's background is the
+// scene's own flat triangle (issue 13 part 5: fewer textured pixels for a
+// software rasteriser): the panels show the frame's clear, egui's dark panel
+// grey (27, 27, 27), and the view its background (24, 26, 32). A clear in
+// another colour, or a view background that is not drawn (the clear showing
+// through), changes the colour most of each region holds.
+test('the panels and the 3D view have their background colours', async () => {
+  const layout = await page.evaluate(() => window.tiltlab.layout());
+  await screenshotInPage(page);
+  const common = await page.evaluate((layout) => {
+    const { width, data: d } = window.tiltlabShot;
+    const mostCommon = ([x0, y0, x1, y1]) => {
+      const counts = new Map();
+      let n = 0;
+      for (let y = Math.ceil(y0) + 2; y < Math.floor(y1) - 2; y += 2) {
+        for (let x = Math.ceil(x0) + 2; x < Math.floor(x1) - 2; x += 2) {
+          const i = 4 * (y * width + x);
+          const key = `${d[i]},${d[i + 1]},${d[i + 2]}`;
+          counts.set(key, (counts.get(key) || 0) + 1);
+          n++;
+        }
+      }
+      const [key, count] = [...counts].sort((a, b) => b[1] - a[1])[0];
+      return { rgb: key.split(',').map(Number), share: count / n };
+    };
+    const menu = [0, 0, layout.window[2], layout.side_panel[1]];
+    return { menu: mostCommon(menu), side: mostCommon(layout.side_panel), view: mostCommon(layout.view) };
+  }, layout);
+  console.log('background colours', JSON.stringify(common));
+  const near = (a, b) => a.every((v, k) => Math.abs(v - b[k]) <= 1);
+  for (const region of ['menu', 'side']) {
+    assert.ok(near(common[region].rgb, [27, 27, 27]), `${region}: ${JSON.stringify(common[region])}`);
+    assert.ok(common[region].share > 0.3, `${region}: ${JSON.stringify(common[region])}`);
+  }
+  assert.ok(near(common.view.rgb, [24, 26, 32]), `view: ${JSON.stringify(common.view)}`);
+  assert.ok(common.view.share > 0.5, `view: ${JSON.stringify(common.view)}`);
+});
+
 test('getState reports time advancing and the documented fields', async () => {
   const s0 = await page.evaluate(() => window.tiltlab.getState());
   await page.waitForTimeout(700);

@@ -403,6 +403,12 @@ impl<'a> TimePlot<'a> {
             Some(r) => *r,
             None => fitted,
         };
+        // A quarter of a pixel's worth of value: flat stretches (a hover's
+        // last-bit noise) drawn as one segment each.
+        let tolerance = 0.25 * (y[1] - y[0]) / f64::from(height);
+        for line in &mut lines {
+            line.1 = crate::plot_lines::without_flat_runs(std::mem::take(&mut line.1), tolerance);
+        }
         Plot::new(self.id)
             .height(height)
             .auto_bounds([true, false])

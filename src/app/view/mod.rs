@@ -122,7 +122,10 @@ pub fn scene_ui(
     let mesh = build_mesh(live, scene);
     let size = glam::Vec2::new(rect.width(), rect.height());
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, Color32::from_rgb(24, 26, 32));
+    let background = Color32::from_rgb(24, 26, 32);
+    if !has_renderer {
+        painter.rect_filled(rect, 0.0, background);
+    }
     if has_renderer {
         let view_proj = camera.view_proj(size.x / size.y);
         let labels: Vec<_> = mesh.labels.clone();
@@ -131,6 +134,7 @@ pub fn scene_ui(
             SceneCallback {
                 mesh: Arc::new(mesh),
                 view_proj,
+                background,
             },
         ));
         for (p, text) in labels {
