@@ -125,14 +125,15 @@ fn the_default_frame_fills_the_window_about_once() {
     let f = fill(&prims, egui::vec2(1280.0, 800.0), &h.state().layout);
     eprintln!("{f:?}");
     assert_eq!(f.callbacks, 1, "the 3D view is one paint callback");
-    // Measured at 14,946 triangles (8,377 of them in the plots) and 1.34
-    // layers (the plots' region 1.79: background, grid and lines). Before the plot lines were reduced to each pixel
-    // column's extremes the plots alone tessellated to 27,997 triangles,
-    // which cost SwiftShader about 20 ms a frame; these budgets leave room
-    // for a few more widgets, not for a return to that.
-    assert!(f.triangles < 19_000, "{} triangles: {f:?}", f.triangles);
+    // Measured at 8,570 triangles, 2,034 of them in the plots (a hover's
+    // lines, each flat run one segment; 14,946 and 8,377 before that). Before
+    // the plot lines were reduced to each pixel column's extremes the plots
+    // alone tessellated to 27,997 triangles, which cost SwiftShader about
+    // 20 ms a frame; these budgets leave room for a few more widgets, not
+    // for a return to that.
+    assert!(f.triangles < 11_000, "{} triangles: {f:?}", f.triangles);
     assert!(
-        f.region_triangles[3] < 11_000,
+        f.region_triangles[3] < 4_000,
         "plots: {} triangles: {f:?}",
         f.region_triangles[3]
     );
