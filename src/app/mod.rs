@@ -285,27 +285,6 @@ impl TiltlabApp {
         }
     }
 
-    /// Space runs and pauses, `.` steps, Ctrl+Z undoes and Ctrl+Shift+Z
-    /// redoes a configuration edit (outside text fields).
-    fn shortcuts(&mut self, ctx: &egui::Context) {
-        if ctx.egui_wants_keyboard_input() {
-            return;
-        }
-        self.live.undo_redo_keys(ctx);
-        let (space, period) = ctx.input(|i| {
-            (
-                i.key_pressed(egui::Key::Space),
-                i.key_pressed(egui::Key::Period),
-            )
-        });
-        if space {
-            self.live.paused = !self.live.paused;
-        }
-        if period {
-            self.live.step(self.live.step_steps);
-        }
-    }
-
     /// The side panel: every section in order.
     fn side_panel_ui(&mut self, ui: &mut egui::Ui) {
         use panels::{compare, effectiveness, vehicle};
@@ -370,7 +349,7 @@ impl eframe::App for TiltlabApp {
         let wall_dt = self.last_time_s.map_or(0.0, |t| (now - t).max(0.0));
         self.last_time_s = Some(now);
         self.flight.read_sticks(ui.ctx(), &mut self.live);
-        self.shortcuts(ui.ctx());
+        self.live.shortcuts(ui.ctx());
         self.help.shortcut(ui.ctx());
         self.welcome_seen |= !self.help.open;
         if !self.following {

@@ -79,6 +79,27 @@ impl LiveSim {
         Ok(())
     }
 
+    /// Space runs and pauses, `.` steps, Ctrl+Z undoes and Ctrl+Shift+Z
+    /// redoes a configuration edit (outside text fields).
+    pub fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        self.undo_redo_keys(ctx);
+        let (space, period) = ctx.input(|i| {
+            (
+                i.key_pressed(egui::Key::Space),
+                i.key_pressed(egui::Key::Period),
+            )
+        });
+        if space {
+            self.paused = !self.paused;
+        }
+        if period {
+            self.step(self.step_steps);
+        }
+    }
+
     /// Ctrl+Z undoes, Ctrl+Shift+Z redoes (Cmd on a Mac).
     pub fn undo_redo_keys(&mut self, ctx: &egui::Context) {
         let (undo, redo) = ctx.input_mut(|i| {

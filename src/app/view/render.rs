@@ -25,6 +25,18 @@ struct Uniforms {
     background: [f32; 4],
 }
 
+/// What one of the scene's pipelines sets (the rest they share).
+struct PipelineSpec<'a> {
+    label: &'a str,
+    vertex: &'a str,
+    fragment: &'a str,
+    buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    topology: wgpu::PrimitiveTopology,
+    /// Depth tested and written (the mesh), or neither (the background).
+    depth_tested: bool,
+    blend: Option<wgpu::BlendState>,
+}
+
 /// Pipelines and buffers, made once.
 pub struct SceneRenderer {
     triangles: wgpu::RenderPipeline,
@@ -73,40 +85,47 @@ impl SceneRenderer {
             immediate_size: 0,
         });
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
-        let pipeline = |topology: wgpu::PrimitiveTopology, label: &str| {
+        let mesh_buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &attributes,
+        })];
+        // The mesh's pipelines (depth-tested, blended) and the background's
+        // (no vertex buffer, depth untouched, opaque) differ only in these.
+        let pipeline = |spec: PipelineSpec<'_>| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
+                label: Some(spec.label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module: &shader,
-                    entry_point: Some("vs_main"),
+                    entry_point: Some(spec.vertex),
                     compilation_options: Default::default(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: size_of::<Vertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &attributes,
-                    })],
+                    buffers: spec.buffers,
                 },
                 primitive: wgpu::PrimitiveState {
-                    topology,
+                    topology: spec.topology,
                     cull_mode: None,
                     ..Default::default()
                 },
                 depth_stencil: depth_format.map(|format| wgpu::DepthStencilState {
                     format,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    depth_write_enabled: Some(spec.depth_tested),
+                    depth_compare: Some(if spec.depth_tested {
+                        wgpu::CompareFunction::Less
+                    } else {
+                        wgpu::CompareFunction::Always
+                    }),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
                 multisample: wgpu::MultisampleState::default(),
                 fragment: Some(wgpu::FragmentState {
                     module: &shader,
-                    entry_point: Some("fs_main"),
+                    entry_point: Some(spec.fragment),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: color_format,
-                        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                        blend: spec.blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
@@ -114,39 +133,29 @@ impl SceneRenderer {
                 cache: None,
             })
         };
-        let background = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("tiltlab background"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_background"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: depth_format.map(|format| wgpu::DepthStencilState {
-                format,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::Always),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_background"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: color_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
+        let mesh = |topology, label| PipelineSpec {
+            label,
+            vertex: "vs_main",
+            fragment: "fs_main",
+            buffers: &mesh_buffers,
+            topology,
+            depth_tested: true,
+            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+        };
+        let triangles = pipeline(mesh(
+            wgpu::PrimitiveTopology::TriangleList,
+            "tiltlab triangles",
+        ));
+        let lines = pipeline(mesh(wgpu::PrimitiveTopology::LineList, "tiltlab lines"));
+        let background = pipeline(PipelineSpec {
+            label: "tiltlab background",
+            vertex: "vs_background",
+            fragment: "fs_background",
+            buffers: &[],
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            depth_tested: false,
+            blend: None,
         });
-        let triangles = pipeline(wgpu::PrimitiveTopology::TriangleList, "tiltlab triangles");
-        let lines = pipeline(wgpu::PrimitiveTopology::LineList, "tiltlab lines");
         let uniform_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("tiltlab uniforms"),
             contents: bytemuck::bytes_of(&Uniforms {
