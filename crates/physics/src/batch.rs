@@ -36,6 +36,8 @@ pub struct BatchSimulator {
     /// Lanes set aside by [`Self::park`] (not stepped).
     parked: Vec<bool>,
     groups: Vec<Group>,
+    /// Each group's lanes' states.
+    states: Vec<LaneStates>,
     /// The widest SIMD instructions this CPU has (found once).
     arch: pulp::Arch,
 }
@@ -50,6 +52,18 @@ struct Group {
     body: Body<L>,
     /// The id of the fused map each lane's copy was taken from (0: none).
     copied: [u64; LANES],
+}
+
+/// A group's lanes' states as the last step left them, and per lane whether
+/// that is its simulator's state, bit for bit (a step leaves each live
+/// lane's simulator at the state it computed; [`BatchSimulator::sim_mut`]
+/// clears it), so that a step need not write it in again. Apart from
+/// [`Group`], so that a step reads it in place while the group's copies
+/// change (a copy of its 416 bytes was a call to `memcpy`).
+#[derive(Clone, Debug)]
+struct LaneStates {
+    state: KState<L>,
+    is_sims: [bool; LANES],
 }
 
 impl BatchSimulator {
@@ -67,6 +81,13 @@ impl BatchSimulator {
         Self {
             stopped: vec![None; sims.len()],
             parked: vec![false; sims.len()],
+            states: vec![
+                LaneStates {
+                    state: splat_state(&State::default()),
+                    is_sims: [false; LANES],
+                };
+                groups.len()
+            ],
             sims,
             groups,
             arch: pulp::Arch::new(),
@@ -91,6 +112,9 @@ impl BatchSimulator {
     /// A reset lane is stepped again.
     pub fn sim_mut(&mut self, i: usize) -> &mut Simulator {
         self.stopped[i] = None;
+        // Its state may change: the next step writes it into the lanes again.
+        let g = self.groups.partition_point(|g| g.first <= i) - 1;
+        self.states[g].is_sims[i - self.groups[g].first] = false;
         &mut self.sims[i]
     }
 
@@ -123,7 +147,7 @@ impl BatchSimulator {
     /// If `inputs` has fewer entries than the batch has lanes.
     pub fn step(&mut self, inputs: &[Inputs]) -> Vec<usize> {
         let mut newly = Vec::new();
-        for g in &mut self.groups {
+        for (g, lanes) in self.groups.iter_mut().zip(&mut self.states) {
             let range = g.first..g.first + g.len;
             let live: [bool; LANES] = std::array::from_fn(|l| {
                 let i = g.first + l;
@@ -134,6 +158,7 @@ impl BatchSimulator {
             }
             let failed = self.arch.dispatch(GroupStep {
                 group: g,
+                lanes,
                 sims: &mut self.sims[range.clone()],
                 live,
                 inputs: &inputs[range.clone()],
@@ -154,6 +179,7 @@ impl BatchSimulator {
 /// browser). None fuses a multiply and an add, so every choice gives the same bits.
 struct GroupStep<'a> {
     group: &'a mut Group,
+    lanes: &'a mut LaneStates,
     sims: &'a mut [Simulator],
     live: [bool; LANES],
     inputs: &'a [Inputs],
@@ -168,7 +194,7 @@ impl pulp::WithSimd for GroupStep<'_> {
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
         self.group
-            .step(self.sims, self.live, self.inputs, self.stopped)
+            .step(self.lanes, self.sims, self.live, self.inputs, self.stopped)
     }
 }
 
@@ -205,12 +231,12 @@ impl Group {
     #[inline(always)]
     fn step(
         &mut self,
+        lanes: &mut LaneStates,
         sims: &mut [Simulator],
         live: [bool; LANES],
         inputs: &[Inputs],
         stopped: &mut [Option<ModelError>],
     ) -> u8 {
-        let mut s0 = splat_state(&State::default());
         let mut dist_force = V3::new(L::splat(0.0), L::splat(0.0), L::splat(0.0));
         let mut dist_torque = dist_force;
         let mut dt = L::splat(1.0);
@@ -219,11 +245,23 @@ impl Group {
                 continue;
             }
             sim.hold(&inputs[l]);
-            put_state(&mut s0, l, &KState::from(sim.state));
+            if !lanes.is_sims[l] {
+                put_state(&mut lanes.state, l, &KState::from(sim.state));
+                lanes.is_sims[l] = true;
+            }
             put3(&mut dist_force, l, sim.held.force_dist_body_n.into());
             put3(&mut dist_torque, l, sim.held.torque_dist_body_n_m.into());
             dt.0[l] = sim.dt_s();
         }
+        for l in 0..LANES {
+            // A lane not stepped holds a state of no one's (the default,
+            // for tame arithmetic) until it is stepped again.
+            if !live[l] && lanes.is_sims[l] {
+                put_state(&mut lanes.state, l, &KState::from(State::default()));
+                lanes.is_sims[l] = false;
+            }
+        }
+        let s0 = &lanes.state;
         let dist = (dist_force, dist_torque);
         let half = dt * L::splat(0.5);
         let mut holds = self.copies_hold(sims, live);
@@ -232,13 +270,20 @@ impl Group {
         // features pulp compiles this function with, were it not inlined),
         // and not an array of stage derivatives (each stage's 416 bytes were
         // copied into it through calls to memcpy, about a seventh of a step).
-        let k1 = self.stage(sims, &s0, &dist, true, &mut holds);
-        let k2 = self.stage_along(sims, &s0, &k1, half, &dist, &mut holds);
-        let k3 = self.stage_along(sims, &s0, &k2, half, &dist, &mut holds);
-        let k4 = self.stage_along(sims, &s0, &k3, dt, &dist, &mut holds);
+        let k1 = self.stage(sims, s0, &dist, true, &mut holds);
+        let k2 = self.stage_along(sims, s0, &k1, half, &dist, &mut holds);
+        let k3 = self.stage_along(sims, s0, &k2, half, &dist, &mut holds);
+        let k4 = self.stage_along(sims, s0, &k3, dt, &dist, &mut holds);
         let sixth = dt.div(L::splat(6.0));
-        let s = kernel::rk4_sum(&s0, [&k1, &k2, &k3, &k4], sixth);
+        let s = kernel::rk4_sum(s0, [&k1, &k2, &k3, &k4], sixth);
         let ok = kernel::within_limits(&s);
+        // Each live lane's simulator is left at its lane of `s` below. Field
+        // by field: each is copied inline, the whole would be a `memcpy`.
+        let kept = &mut lanes.state;
+        kept.position_nav_m = s.position_nav_m;
+        kept.velocity_nav_m_s = s.velocity_nav_m_s;
+        kept.nav_from_body = s.nav_from_body;
+        kept.rate_body_rad_s = s.rate_body_rad_s;
         let mut failed = 0;
         for (l, (sim, stop)) in sims.iter_mut().zip(stopped).enumerate() {
             if !live[l] {
@@ -295,6 +340,15 @@ impl Group {
             kernel::fused_wrench_unrolled(&self.sum, &self.motors, air, s.rate_body_rad_s);
         let (mut d, _) =
             kernel::rigid_body(s, &self.body, &body_from_nav, air, f + dist.0, m + dist.1);
+        // Mostly every live lane's copy holds and its J are on their pieces:
+        // then no lane needs its own simulator (one test, not one a lane).
+        let mut any = false;
+        for (h, m) in holds.iter().zip(inside) {
+            any |= h.is_some_and(|copy_holds| !copy_holds || m == 0);
+        }
+        if !any {
+            return d;
+        }
         for (l, sim) in sims.iter_mut().enumerate() {
             let Some(copy_holds) = holds[l] else {
                 continue;

@@ -123,9 +123,6 @@ pub fn scene_ui(
     let size = glam::Vec2::new(rect.width(), rect.height());
     let painter = ui.painter_at(rect);
     let background = Color32::from_rgb(24, 26, 32);
-    if !has_renderer {
-        painter.rect_filled(rect, 0.0, background);
-    }
     if has_renderer {
         let view_proj = camera.view_proj(size.x / size.y);
         let labels: Vec<_> = mesh.labels.clone();
@@ -149,6 +146,8 @@ pub fn scene_ui(
             }
         }
     } else {
+        // No scene renderer to fill the background: egui does.
+        painter.rect_filled(rect, 0.0, background);
         painter.text(
             rect.center(),
             egui::Align2::CENTER_CENTER,
