@@ -242,6 +242,13 @@ impl Group {
         let mut dt = L::splat(1.0);
         for (l, sim) in sims.iter_mut().enumerate() {
             if !live[l] {
+                // A lane not stepped (stopped or parked) holds the default
+                // state, for tame arithmetic, until it is stepped again (a
+                // lane past the group's simulators always does).
+                if lanes.is_sims[l] {
+                    put_state(&mut lanes.state, l, &KState::from(State::default()));
+                    lanes.is_sims[l] = false;
+                }
                 continue;
             }
             sim.hold(&inputs[l]);
@@ -252,14 +259,6 @@ impl Group {
             put3(&mut dist_force, l, sim.held.force_dist_body_n.into());
             put3(&mut dist_torque, l, sim.held.torque_dist_body_n_m.into());
             dt.0[l] = sim.dt_s();
-        }
-        for l in 0..LANES {
-            // A lane not stepped holds a state of no one's (the default,
-            // for tame arithmetic) until it is stepped again.
-            if !live[l] && lanes.is_sims[l] {
-                put_state(&mut lanes.state, l, &KState::from(State::default()));
-                lanes.is_sims[l] = false;
-            }
         }
         let s0 = &lanes.state;
         let dist = (dist_force, dist_torque);
