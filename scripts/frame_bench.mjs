@@ -9,6 +9,7 @@
 // download size.
 // Usage: cargo xtask web && node scripts/frame_bench.mjs [frames]
 //        TILTLAB_BACKEND=webgpu node scripts/frame_bench.mjs
+//        TILTLAB_PRESENT=copy node scripts/frame_bench.mjs   (WebGL2's upstream present)
 // Figures depend on what else runs on the machine: say so when you record them.
 import fs from 'node:fs';
 import path from 'node:path';
@@ -19,10 +20,13 @@ const { server, url } = await serveDist();
 const browser = await launch();
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-  await openApp(page, url, []);
+  // TILTLAB_PRESENT=copy: WebGL2 presents by a copy, as upstream wgpu does.
+  const present = process.env.TILTLAB_PRESENT === 'copy' ? 'copy' : 'direct';
+  await openApp(page, present === 'copy' ? `${url}?present=copy` : url, []);
   const figures = await measureFrames(page, frames);
   figures.wasm_steps_per_s = await page.evaluate(() => window.tiltlab.benchStepsPerSecond(1000000));
   const size = JSON.parse(fs.readFileSync(path.join(dist, 'size.json')));
+  figures.present = BACKEND === 'webgl2' ? present : 'webgpu';
   Object.assign(figures, { download_raw_bytes: size.raw_bytes, download_gzip_bytes: size.gzip_bytes });
   console.log(JSON.stringify(figures, null, 1));
   fs.mkdirSync(out, { recursive: true });

@@ -53,6 +53,10 @@ async function main() {
     startedMs: null,
     firstFrameMs: null,
   };
+  // `?present=copy`: WebGL2 draws each frame into a texture and copies it into
+  // the canvas, as upstream wgpu does, instead of drawing into the canvas
+  // itself (vendor/wgpu-hal/PATCH.md); for comparing the two.
+  if (new URLSearchParams(window.location.search).get('present') === 'copy') canvas.dataset.present = 'copy';
   await handle.start(canvas);
   // A share link pasted into the address bar changes only the fragment: open it.
   window.addEventListener('hashchange', () => {

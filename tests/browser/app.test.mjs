@@ -104,6 +104,57 @@ test('the frame is presented upright and in place', async () => {
   assert.equal(lines.edge, Math.round(side[2]) - 1, `the side panel's edge line at column ${lines.edge}, the panel ends at ${side[2]}`);
 });
 
+// WebGL2 draws each frame into the canvas's own framebuffer (rows bottom to
+// top) and shows the canvas flipped by CSS, instead of drawing into a texture
+// and copying it (vendor/wgpu-hal/PATCH.md; issue 13 part 5). The picture
+// must equal the copy's: the same paused state in a second page opened with
+// `?present=copy` (upstream's copy) gives the same pixels, 3D view (its depth
+// test on the canvas's own depth buffer), text and plots. WebGPU draws into
+// the canvas's texture upright: no transform.
+test('the canvas is drawn into directly and shows what the copy showed', async () => {
+  const transform = (p) => p.evaluate(() => getComputedStyle(document.getElementById('tiltlab_canvas')).transform);
+  if (BACKEND !== 'webgl2') {
+    assert.equal(await transform(page), 'none');
+    return;
+  }
+  assert.equal(await transform(page), 'matrix(1, 0, 0, -1, 0, 0)');
+  const copy = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  try {
+    await copy.goto(`${url}?present=copy`);
+    await copy.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
+    await copy.evaluate(() => window.tiltlab.showHelp(false));
+    assert.equal(await transform(copy), 'none', 'the copy is not flipped');
+    const shots = [];
+    for (const p of [page, copy]) {
+      await p.evaluate(() => window.tiltlab.setConfig({ preset: 'vtail', trim: true, reset: true, paused: true }));
+      await p.waitForTimeout(1500);
+      await screenshotInPage(p);
+      shots.push(await p.evaluate(() => {
+        const { width, height, data } = window.tiltlabShot;
+        // 8-bit grey of every pixel, and how many are not the panel grey.
+        const grey = new Array(width * height);
+        let drawn = 0;
+        for (let i = 0; i < width * height; i++) {
+          grey[i] = Math.round((data[4 * i] + data[4 * i + 1] + data[4 * i + 2]) / 3);
+          if (Math.abs(grey[i] - 27) > 3) drawn++;
+        }
+        return { width, height, grey, drawn };
+      }));
+    }
+    const [a, b] = shots;
+    assert.equal(a.width, b.width);
+    assert.equal(a.height, b.height);
+    let differ = 0;
+    for (let i = 0; i < a.grey.length; i++) if (Math.abs(a.grey[i] - b.grey[i]) > 24) differ++;
+    console.log('direct vs copy', JSON.stringify({ differ, drawn: [a.drawn, b.drawn], total: a.grey.length }));
+    assert.ok(a.drawn > 0.05 * a.grey.length, `the direct page shows a drawn frame (${a.drawn} pixels off the panel grey)`);
+    // The same frame to within a few glyph edges (the pages' clocks differ).
+    assert.ok(differ < 0.002 * a.grey.length, `${differ} pixels differ between the direct and the copied present`);
+  } finally {
+    await copy.close();
+  }
+});
+
 // The panels draw no fill of their own and the 3D view's background is the
 // scene's own flat triangle (issue 13 part 5: fewer textured pixels for a
 // software rasteriser): the panels show the frame's clear, egui's dark panel
