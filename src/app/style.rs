@@ -25,6 +25,7 @@ pub fn apply(ctx: &egui::Context) {
     );
     // Weak (explanatory) text a clear grey, not egui's 60 % of the text colour.
     style.visuals.weak_text_color = Some(egui::Color32::from_gray(175));
+    style.visuals.panel_fill = BACKGROUND;
     ctx.set_global_style(style);
 }
 
@@ -55,6 +56,13 @@ pub fn fonts() -> egui::FontDefinitions {
     fonts
 }
 
+/// The window's one background colour: the panels', the 3D view's and the
+/// plots'. eframe clears each frame to it ([`clear_color`]) and nothing
+/// paints it again: on a machine without a GPU (SwiftShader, lavapipe) every
+/// pixel a frame covers costs, and the 3D view's own background and the
+/// plots' darker fill were 0.7 of the window (issue 13 part 5; docs/perf-notes.md).
+pub const BACKGROUND: egui::Color32 = egui::Color32::from_rgb(24, 26, 32);
+
 /// The frame of the menu bar, the side panel and the plots' panel: egui's
 /// own, without its fill. The frame is cleared to the panels' colour
 /// ([`clear_color`]) before egui draws, so a fill would paint the same pixels
@@ -65,7 +73,7 @@ pub fn panel_frame(style: &egui::Style) -> egui::Frame {
     egui::Frame::side_top_panel(style).fill(egui::Color32::TRANSPARENT)
 }
 
-/// What eframe clears each frame to: the panels' fill, opaque.
+/// What eframe clears each frame to: the panels' fill ([`BACKGROUND`]), opaque.
 pub fn clear_color(visuals: &egui::Visuals) -> [f32; 4] {
     visuals.panel_fill.to_opaque().to_normalized_gamma_f32()
 }

@@ -137,16 +137,18 @@ fn the_default_frame_fills_the_window_about_once() {
         "plots: {} triangles: {f:?}",
         f.region_triangles[3]
     );
-    // The panels draw no fill (the frame's clear is their colour) and the
-    // 3D view's background is the scene's own flat triangle, not egui's: 0.34
-    // layers, from 1.34 with those fills (menu 1.08, side panel 1.25, view
-    // 1.03, plots 1.79; now 0.10, 0.26, 0.03 and 0.80).
-    assert!(f.layers < 0.6, "{} layers: {f:?}", f.layers);
-    // No region is painted over more than about once (a full-window
-    // layer costs SwiftShader about 6 ms).
+    // Nothing paints the window's background but the frame's clear
+    // (`style::BACKGROUND`): no panel fill, no plot fill (egui_plot's
+    // `show_background` off), and the 3D view has no background of its own.
+    // 0.145 layers, from 1.34 with those fills (menu 1.08, side panel 1.25,
+    // view 1.03, plots 1.79; 0.10, 0.26, 0.03 and 0.80 with the plots' fill
+    // kept; now 0.10, 0.26, 0.03 and 0.21).
+    assert!(f.layers < 0.3, "{} layers: {f:?}", f.layers);
+    // No region is painted over more than about half (a full-window layer
+    // costs SwiftShader about 6 to 10 ms).
     for (k, l) in f.region_layers.iter().enumerate() {
         assert!(
-            *l < 1.2,
+            *l < 0.5,
             "region {k} ({}) has {l} layers: {f:?}",
             ["menu", "side", "view", "plots"][k]
         );

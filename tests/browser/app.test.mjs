@@ -64,9 +64,10 @@ test('the canvas shows the quadcopter, thrust arrows and plots', async () => {
   await screenshotInPage(page, { path: path.join(out, `browser${suffix}.png`) });
   const px = await pixelClasses();
   console.log('pixels', JSON.stringify(px));
-  // A blank canvas is one colour; the panels, plots and vehicle cover about 19 % of
-  // the page in the scene's background colour's complement, so 10 % means drawn.
-  assert.ok(px.nonBg > px.total * 0.1, `mostly blank: ${px.nonBg} of ${px.total}`);
+  // A blank canvas is the background colour alone; the text, widgets, plot
+  // grids and lines and the vehicle cover about 10 % of the page in other
+  // colours, so 5 % means drawn.
+  assert.ok(px.nonBg > px.total * 0.05, `mostly blank: ${px.nonBg} of ${px.total}`);
   assert.ok(px.yellow > 200, `thrust arrows: ${px.yellow} yellow pixels`);
   assert.ok(px.magenta > 50, `resultant arrow: ${px.magenta} magenta pixels`);
   assert.ok(px.orange > 200 && px.teal > 200, `rotor discs: ${px.orange} orange, ${px.teal} teal`);
@@ -131,7 +132,7 @@ test('the canvas is drawn into directly and shows what the copy showed', async (
       await screenshotInPage(p);
       shots.push(await p.evaluate(() => {
         const { width, height, data } = window.tiltlabShot;
-        // 8-bit grey of every pixel, and how many are not the panel grey.
+        // 8-bit grey of every pixel, and how many are not the background's (27).
         const grey = new Array(width * height);
         let drawn = 0;
         for (let i = 0; i < width * height; i++) {
@@ -152,16 +153,18 @@ test('the canvas is drawn into directly and shows what the copy showed', async (
     assert.ok(differ < 0.002 * a.grey.length, `${differ} pixels differ between the direct and the copied present`);
   } finally {
     await copy.close();
+    // The tests after this one expect the flight running.
+    await page.evaluate(() => window.tiltlab.setConfig({ paused: false }));
   }
 });
 
-// The panels draw no fill of their own and the 3D view's background is the
-// scene's own flat triangle (issue 13 part 5: fewer textured pixels for a
-// software rasteriser): the panels show the frame's clear, egui's dark panel
-// grey (27, 27, 27), and the view its background (24, 26, 32). A clear in
-// another colour, or a view background that is not drawn (the clear showing
-// through), changes the colour most of each region holds.
-test('the panels and the 3D view have their background colours', async () => {
+// The window has one background colour, (24, 26, 32) (`style::BACKGROUND`),
+// and only the frame's clear paints it: the panels, the 3D view and the plots
+// draw no fill of their own (issue 13 part 5: every pixel a frame covers
+// costs a software rasteriser). A clear in another colour, or a fill of a
+// panel's, the view's or the plots' own in another, changes the colour most
+// of that region holds.
+test('the panels, the 3D view and the plots show the window background', async () => {
   const layout = await page.evaluate(() => window.tiltlab.layout());
   await screenshotInPage(page);
   const common = await page.evaluate((layout) => {
@@ -181,15 +184,14 @@ test('the panels and the 3D view have their background colours', async () => {
       return { rgb: key.split(',').map(Number), share: count / n };
     };
     const menu = [0, 0, layout.window[2], layout.side_panel[1]];
-    return { menu: mostCommon(menu), side: mostCommon(layout.side_panel), view: mostCommon(layout.view) };
+    return { menu: mostCommon(menu), side: mostCommon(layout.side_panel), view: mostCommon(layout.view), plots: mostCommon(layout.plots) };
   }, layout);
   console.log('background colours', JSON.stringify(common));
   const near = (a, b) => a.every((v, k) => Math.abs(v - b[k]) <= 1);
-  for (const region of ['menu', 'side']) {
-    assert.ok(near(common[region].rgb, [27, 27, 27]), `${region}: ${JSON.stringify(common[region])}`);
+  for (const region of ['menu', 'side', 'view', 'plots']) {
+    assert.ok(near(common[region].rgb, [24, 26, 32]), `${region}: ${JSON.stringify(common[region])}`);
     assert.ok(common[region].share > 0.3, `${region}: ${JSON.stringify(common[region])}`);
   }
-  assert.ok(near(common.view.rgb, [24, 26, 32]), `view: ${JSON.stringify(common.view)}`);
   assert.ok(common.view.share > 0.5, `view: ${JSON.stringify(common.view)}`);
 });
 

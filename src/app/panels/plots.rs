@@ -409,7 +409,10 @@ impl<'a> TimePlot<'a> {
         for line in &mut lines {
             line.1 = crate::plot_lines::without_flat_runs(std::mem::take(&mut line.1), tolerance);
         }
-        Plot::new(self.id)
+        // No fill of the plot's own (the window's clear shows, see
+        // `style::BACKGROUND`): only egui_plot's edge, drawn after the plot.
+        let response = Plot::new(self.id)
+            .show_background(false)
             .height(height)
             .auto_bounds([true, false])
             .allow_zoom([true, false])
@@ -431,6 +434,11 @@ impl<'a> TimePlot<'a> {
                     );
                 }
             });
+        let edge = ui.visuals().widgets.noninteractive.bg_stroke;
+        let frame = *response.transform.frame();
+        let inside = egui::StrokeKind::Inside;
+        ui.painter()
+            .add(egui::epaint::RectShape::stroke(frame, 2, edge, inside));
     }
 }
 

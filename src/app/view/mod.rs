@@ -122,7 +122,8 @@ pub fn scene_ui(
     let mesh = build_mesh(live, scene);
     let size = glam::Vec2::new(rect.width(), rect.height());
     let painter = ui.painter_at(rect);
-    let background = Color32::from_rgb(24, 26, 32);
+    // The view's background is the frame's clear (the window's one colour,
+    // `style::BACKGROUND`): nothing here fills it.
     if has_renderer {
         let view_proj = camera.view_proj(size.x / size.y);
         let labels: Vec<_> = mesh.labels.clone();
@@ -131,7 +132,6 @@ pub fn scene_ui(
             SceneCallback {
                 mesh: Arc::new(mesh),
                 view_proj,
-                background,
             },
         ));
         for (p, text) in labels {
@@ -146,8 +146,6 @@ pub fn scene_ui(
             }
         }
     } else {
-        // No scene renderer to fill the background: egui does.
-        painter.rect_filled(rect, 0.0, background);
         painter.text(
             rect.center(),
             egui::Align2::CENTER_CENTER,

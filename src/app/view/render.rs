@@ -22,31 +22,12 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 struct Uniforms {
     view_proj: [[f32; 4]; 4],
     light: [f32; 4],
-    background: [f32; 4],
-}
-
-/// What one of the scene's pipelines sets (the rest they share).
-struct PipelineSpec<'a> {
-    label: &'a str,
-    vertex: &'a str,
-    fragment: &'a str,
-    buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
-    topology: wgpu::PrimitiveTopology,
-    /// Depth tested and written (the mesh), or neither (the background).
-    depth_tested: bool,
-    blend: Option<wgpu::BlendState>,
 }
 
 /// Pipelines and buffers, made once.
 pub struct SceneRenderer {
     triangles: wgpu::RenderPipeline,
     lines: wgpu::RenderPipeline,
-    background: wgpu::RenderPipeline,
-    /// Whether the colour target encodes sRGB (the background is given in
-    /// egui's gamma space and converted for such a target).
-    srgb_target: bool,
-    /// Whether [`Self::paint`] fills the viewport with the background first.
-    fill_background: bool,
     uniform_buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     vertex_buffer: wgpu::Buffer,
@@ -90,42 +71,38 @@ impl SceneRenderer {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &attributes,
         })];
-        // The mesh's pipelines (depth-tested, blended) and the background's
-        // (no vertex buffer, depth untouched, opaque) differ only in these.
-        let pipeline = |spec: PipelineSpec<'_>| {
+        // The triangles' and the lines' pipelines (depth-tested, blended)
+        // differ only in their topology.
+        let pipeline = |topology, label| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(spec.label),
+                label: Some(label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module: &shader,
-                    entry_point: Some(spec.vertex),
+                    entry_point: Some("vs_main"),
                     compilation_options: Default::default(),
-                    buffers: spec.buffers,
+                    buffers: &mesh_buffers,
                 },
                 primitive: wgpu::PrimitiveState {
-                    topology: spec.topology,
+                    topology,
                     cull_mode: None,
                     ..Default::default()
                 },
                 depth_stencil: depth_format.map(|format| wgpu::DepthStencilState {
                     format,
-                    depth_write_enabled: Some(spec.depth_tested),
-                    depth_compare: Some(if spec.depth_tested {
-                        wgpu::CompareFunction::Less
-                    } else {
-                        wgpu::CompareFunction::Always
-                    }),
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
                 multisample: wgpu::MultisampleState::default(),
                 fragment: Some(wgpu::FragmentState {
                     module: &shader,
-                    entry_point: Some(spec.fragment),
+                    entry_point: Some("fs_main"),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: color_format,
-                        blend: spec.blend,
+                        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
@@ -133,35 +110,13 @@ impl SceneRenderer {
                 cache: None,
             })
         };
-        let mesh = |topology, label| PipelineSpec {
-            label,
-            vertex: "vs_main",
-            fragment: "fs_main",
-            buffers: &mesh_buffers,
-            topology,
-            depth_tested: true,
-            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-        };
-        let triangles = pipeline(mesh(
-            wgpu::PrimitiveTopology::TriangleList,
-            "tiltlab triangles",
-        ));
-        let lines = pipeline(mesh(wgpu::PrimitiveTopology::LineList, "tiltlab lines"));
-        let background = pipeline(PipelineSpec {
-            label: "tiltlab background",
-            vertex: "vs_background",
-            fragment: "fs_background",
-            buffers: &[],
-            topology: wgpu::PrimitiveTopology::TriangleList,
-            depth_tested: false,
-            blend: None,
-        });
+        let triangles = pipeline(wgpu::PrimitiveTopology::TriangleList, "tiltlab triangles");
+        let lines = pipeline(wgpu::PrimitiveTopology::LineList, "tiltlab lines");
         let uniform_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("tiltlab uniforms"),
             contents: bytemuck::bytes_of(&Uniforms {
                 view_proj: Mat4::IDENTITY.to_cols_array_2d(),
                 light: [0.0, 1.0, 0.0, 0.4],
-                background: [0.0; 4],
             }),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
@@ -178,9 +133,6 @@ impl SceneRenderer {
         Self {
             triangles,
             lines,
-            background,
-            srgb_target: color_format.is_srgb(),
-            fill_background: false,
             uniform_buffer,
             bind_group,
             vertex_buffer,
@@ -199,30 +151,21 @@ impl SceneRenderer {
         })
     }
 
-    /// Uploads a frame's geometry and camera, and the background that
-    /// [`Self::paint`] fills the viewport with first (None: the pass's own
-    /// clear is the background, as in [`render_offscreen`]).
+    /// Uploads a frame's geometry and camera. The view's background is the
+    /// pass's own: the frame's clear (the whole window's one colour,
+    /// [`crate::app::style::BACKGROUND`]) in the app, the clear of
+    /// [`render_offscreen`] in the image tests.
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         mesh: &Mesh,
         view_proj: Mat4,
-        background: Option<egui::Color32>,
     ) {
         let light = glam::Vec3::new(0.35, 1.0, 0.55).normalize();
-        self.fill_background = background.is_some();
-        let background = background.map_or([0.0; 4], |c| {
-            if self.srgb_target {
-                egui::Rgba::from(c).to_array()
-            } else {
-                c.to_normalized_gamma_f32()
-            }
-        });
         let u = Uniforms {
             view_proj: view_proj.to_cols_array_2d(),
             light: [light.x, light.y, light.z, 0.35],
-            background,
         };
         queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&u));
         let needed = (mesh.triangles.len() + mesh.lines.len()) as u64;
@@ -248,10 +191,6 @@ impl SceneRenderer {
     /// Draws the last prepared frame into a pass.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_bind_group(0, &self.bind_group, &[]);
-        if self.fill_background {
-            pass.set_pipeline(&self.background);
-            pass.draw(0..3, 0..1);
-        }
         pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
         if self.line_count > 0 {
             pass.set_pipeline(&self.lines);
@@ -271,9 +210,6 @@ impl SceneRenderer {
 pub struct SceneCallback {
     pub mesh: std::sync::Arc<Mesh>,
     pub view_proj: Mat4,
-    /// The view's background, drawn by the scene's own flat pipeline rather
-    /// than as an egui rectangle (textured and blended per pixel).
-    pub background: egui::Color32,
 }
 
 impl egui_wgpu::CallbackTrait for SceneCallback {
@@ -286,13 +222,7 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         if let Some(r) = resources.get_mut::<SceneRenderer>() {
-            r.prepare(
-                device,
-                queue,
-                &self.mesh,
-                self.view_proj,
-                Some(self.background),
-            );
+            r.prepare(device, queue, &self.mesh, self.view_proj);
         }
         Vec::new()
     }
@@ -324,7 +254,7 @@ pub fn render_offscreen(
 ) -> Result<Vec<u8>, AppError> {
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     let mut renderer = SceneRenderer::new(device, format, Some(DEPTH_FORMAT));
-    renderer.prepare(device, queue, mesh, view_proj, None);
+    renderer.prepare(device, queue, mesh, view_proj);
     let size = wgpu::Extent3d {
         width,
         height,

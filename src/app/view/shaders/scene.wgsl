@@ -5,9 +5,6 @@ struct Uniforms {
     view_proj: mat4x4<f32>,
     // xyz: direction toward the light (world, unit); w: ambient share.
     light: vec4<f32>,
-    // The view's background, in the target's own encoding (the paint
-    // callback's pass has no clear of its own).
-    background: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -44,18 +41,4 @@ fn fs_main(v: VertexOut) -> @location(0) vec4<f32> {
     let diffuse = abs(dot(n, u.light.xyz));
     let shade = u.light.w + (1.0 - u.light.w) * diffuse;
     return vec4<f32>(v.color.rgb * shade, v.color.a);
-}
-
-// The background: one triangle over the whole viewport, flat and opaque (no
-// texture, no blending: on a software rasteriser the cheapest fill there is).
-@vertex
-fn vs_background(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
-    let x = f32(i32(i & 1u) * 4 - 1);
-    let y = f32(i32(i >> 1u) * 4 - 1);
-    return vec4<f32>(x, y, 1.0, 1.0);
-}
-
-@fragment
-fn fs_background() -> @location(0) vec4<f32> {
-    return u.background;
 }
