@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { root, out, BACKEND, EXPECTED_BACKEND, serveDist, launch, measureFrames, screenshotInPage } from './harness.mjs';
+import { root, out, BACKEND, EXPECTED_BACKEND, serveDist, launch, openApp, measureFrames, screenshotInPage } from './harness.mjs';
 
 // The native CLI of the same checkout (cargo's target directory may be elsewhere).
 const cargoTarget = process.env.CARGO_TARGET_DIR ? path.resolve(root, process.env.CARGO_TARGET_DIR) : path.join(root, 'target');
@@ -121,9 +121,7 @@ test('the canvas is drawn into directly and shows what the copy showed', async (
   assert.equal(await transform(page), 'matrix(1, 0, 0, -1, 0, 0)');
   const copy = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   try {
-    await copy.goto(`${url}?present=copy`);
-    await copy.waitForFunction(() => window.tiltlab && window.tiltlab.firstFrameMs !== null, null, { timeout: 60000 });
-    await copy.evaluate(() => window.tiltlab.showHelp(false));
+    await openApp(copy, `${url}?present=copy`, []);
     assert.equal(await transform(copy), 'none', 'the copy is not flipped');
     const shots = [];
     for (const p of [page, copy]) {
