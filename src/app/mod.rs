@@ -361,7 +361,16 @@ impl eframe::App for TiltlabApp {
         self.frames += 1;
         self.take_dropped_files(ui.ctx());
         self.poll_tables();
-        self.update_fragment();
+        if self.update_fragment() {
+            // In the browser a changed configuration is saved at once, not
+            // at the next auto-save: a paused app draws no frames, so its
+            // last edit would wait for one (a second tab opened meanwhile,
+            // or a crash, would miss it). The native app has no fragment
+            // and saves on exit as well as every auto-save.
+            if let Some(storage) = frame.storage_mut() {
+                eframe::App::save(self, storage);
+            }
+        }
 
         let window = ui.max_rect();
         let mut present = false;

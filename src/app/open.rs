@@ -288,9 +288,12 @@ impl TiltlabApp {
     /// did not write (a share link opened at start-up or pasted into the
     /// address bar) is opened, or refused with a notice; then the URL is set
     /// to the current configuration. Natively there is no URL: nothing to do.
-    pub(super) fn update_fragment(&mut self) {
+    ///
+    /// Returns whether it wrote a new fragment (the configuration, or the
+    /// lesson step, changed since the last frame).
+    pub(super) fn update_fragment(&mut self) -> bool {
         let Some(hash) = platform::read_fragment() else {
-            return;
+            return false;
         };
         if !hash.is_empty() && self.seen_hash.as_deref() != Some(hash.as_str()) {
             self.open_fragment(&hash);
@@ -303,7 +306,8 @@ impl TiltlabApp {
             Some((l, s, _)) => format!("lesson={}&step={}", l.id, s + 1),
             None => self.live.config.to_fragment(),
         };
-        if self.shared_fragment.as_deref() != Some(fragment.as_str()) {
+        let changed = self.shared_fragment.as_deref() != Some(fragment.as_str());
+        if changed {
             if let Err(e) = platform::write_fragment(&fragment) {
                 self.live.notice = Some(e.to_string());
             }
@@ -311,6 +315,7 @@ impl TiltlabApp {
         }
         // As the browser holds it (it may re-encode what was written).
         self.seen_hash = platform::read_fragment();
+        changed
     }
 
     /// Reads files dropped on the window (asynchronously on the web) and

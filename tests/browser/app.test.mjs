@@ -319,6 +319,16 @@ async function sharedContext() {
   return shared;
 }
 
+/// Kills page `p`'s renderer process outright (no unload handlers run) and closes it.
+async function crash(ctx, p) {
+  const cdp = await ctx.newCDPSession(p);
+  const crashed = new Promise((resolve) => p.once('crash', () => resolve(true)));
+  cdp.send('Page.crash').catch(() => {});
+  const didCrash = await Promise.race([crashed, new Promise((r) => setTimeout(() => r(false), 10000))]);
+  assert.ok(didCrash, 'the page did not crash');
+  await Promise.race([p.close().catch(() => {}), new Promise((r) => setTimeout(r, 5000))]);
+}
+
 test('an edited configuration survives a crash of the page', async () => {
   // Two cores and software rendering: the main page rests while others run.
   await page.evaluate(() => window.tiltlab.setConfig({ paused: true }));
@@ -327,12 +337,7 @@ test('an edited configuration survives a crash of the page', async () => {
   await p.evaluate(() => window.tiltlab.setConfig({ tilt_deg: [[0, 0], [17, 0], [0, 0], [-17, 0]] }));
   // The app saves every 2 s; then the renderer process is killed outright (no unload handlers run).
   await p.waitForTimeout(2600);
-  const cdp = await ctx.newCDPSession(p);
-  const crashed = new Promise((resolve) => p.once('crash', () => resolve(true)));
-  cdp.send('Page.crash').catch(() => {});
-  const didCrash = await Promise.race([crashed, new Promise((r) => setTimeout(() => r(false), 10000))]);
-  assert.ok(didCrash, 'the page did not crash');
-  await Promise.race([p.close().catch(() => {}), new Promise((r) => setTimeout(r, 5000))]);
+  await crash(ctx, p);
   // A fresh tab at the bare address (no fragment): the session comes back from storage.
   const q = await openPage(ctx, url);
   const s = await q.evaluate(() => window.tiltlab.getState());
@@ -372,6 +377,25 @@ test('a share link opens its configuration; a malformed one is refused and chang
   assert.deepEqual(h.tilt_deg[1], [22, 0], 'the saved session stays');
   await hostile.close();
   await p.close();
+});
+
+test('an edit made while paused is saved at once: it survives a crash of the page', async () => {
+  const ctx = await sharedContext();
+  const p = await openPage(ctx, url);
+  // Paused, the app draws a frame only when something happens, and its
+  // two-second auto-save runs only in a frame: two edits in quick succession
+  // leave the second one unsaved unless an edit is saved when it is made.
+  await p.evaluate(() => window.tiltlab.setConfig({ paused: true }));
+  for (const tilt of [12, 13]) {
+    await p.evaluate((t) => window.tiltlab.setConfig({ tilt_deg: [[0, 0], [t, 0], [0, 0], [-t, 0]] }), tilt);
+    await p.waitForFunction((t) => decodeURIComponent(window.location.hash).includes(`[${t}.0,0.0]`), tilt, { timeout: 10000 });
+  }
+  // At once, with no frame in between: a crash saves nothing more.
+  await crash(ctx, p);
+  const q = await openPage(ctx, url);
+  const s = await q.evaluate(() => window.tiltlab.getState());
+  assert.deepEqual(s.tilt_deg[1], [13, 0], JSON.stringify(s.tilt_deg));
+  await q.close();
 });
 
 test('a gamepad flies the stabilised V-tail (right stick rolls)', async () => {
