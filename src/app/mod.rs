@@ -138,6 +138,8 @@ pub struct TiltlabApp {
     shared_fragment: Option<String>,
     /// The URL fragment as last read back (a different one is a link to open).
     seen_hash: Option<String>,
+    /// The session as last saved, JSON (see [`Self::save_if_changed`]).
+    saved_session: Option<String>,
     /// Dropped files read so far: (name, contents).
     dropped: DroppedFiles,
     /// Flight mode and the pilot's sticks.
@@ -196,6 +198,7 @@ impl TiltlabApp {
             frames: 0,
             shared_fragment: None,
             seen_hash: None,
+            saved_session: None,
             dropped: Default::default(),
             flight: FlightPanel::default(),
             sweep: SweepPanel::default(),
@@ -361,17 +364,7 @@ impl eframe::App for TiltlabApp {
         self.frames += 1;
         self.take_dropped_files(ui.ctx());
         self.poll_tables();
-        if self.update_fragment() {
-            // In the browser a changed configuration is saved at once, not
-            // at the next auto-save: a paused app draws no frames, so its
-            // last edit would wait for one (a second tab opened meanwhile,
-            // or a crash, would miss it). The native app has no fragment
-            // and saves on exit as well as every auto-save.
-            if let Some(storage) = frame.storage_mut() {
-                eframe::App::save(self, storage);
-            }
-        }
-
+        let fragment_changed = self.update_fragment();
         let window = ui.max_rect();
         let mut present = false;
         egui::Panel::top("menu")
@@ -468,6 +461,9 @@ impl eframe::App for TiltlabApp {
             }
         }
         self.run_actions(ui.ctx());
+        if fragment_changed || self.live.paused {
+            self.save_if_changed(frame);
+        }
         if !self.live.paused {
             ui.ctx().request_repaint();
         }
@@ -480,7 +476,7 @@ impl eframe::App for TiltlabApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, STORAGE_KEY, &self.session());
+        self.save_session(storage);
     }
 
     fn auto_save_interval(&self) -> std::time::Duration {

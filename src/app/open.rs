@@ -247,6 +247,44 @@ impl TiltlabApp {
         }
     }
 
+    /// Saves the session, and notes what was saved.
+    pub(super) fn save_session(&mut self, storage: &mut dyn eframe::Storage) {
+        let session = self.session();
+        let json = serde_json::to_string(&session).ok();
+        self.store_session(storage, &session, json);
+    }
+
+    /// Writes `session` (whose JSON is `json`) to storage and notes it as saved.
+    fn store_session(
+        &mut self,
+        storage: &mut dyn eframe::Storage,
+        session: &Session,
+        json: Option<String>,
+    ) {
+        eframe::set_value(storage, super::STORAGE_KEY, session);
+        self.saved_session = json;
+    }
+
+    /// Saves the session now if it differs from the one last saved, and
+    /// writes it through (a file natively; the browser's storage is written
+    /// at once). Called in a frame that wrote a new share link and in every
+    /// frame while paused: eframe's own save comes every 2 s, so an edit
+    /// (a configuration, gains, input sequences, the camera, a lesson's
+    /// progress) would be up to 2 s unsaved, lost to a crash, and missed by
+    /// a second tab opened meanwhile. While running, the session can change
+    /// every frame (a camera following the vehicle), and the 2 s save is kept.
+    pub(super) fn save_if_changed(&mut self, frame: &mut eframe::Frame) {
+        let Some(storage) = frame.storage_mut() else {
+            return;
+        };
+        let session = self.session();
+        let json = serde_json::to_string(&session).ok();
+        if json.is_some() && json != self.saved_session {
+            self.store_session(storage, &session, json);
+            storage.flush();
+        }
+    }
+
     /// Carries out what waited for propeller tables once they have arrived
     /// (a table that could not be fetched is said, naming its file).
     pub(super) fn poll_tables(&mut self) {

@@ -382,19 +382,30 @@ test('a share link opens its configuration; a malformed one is refused and chang
 test('an edit made while paused is saved at once: it survives a crash of the page', async () => {
   const ctx = await sharedContext();
   const p = await openPage(ctx, url);
-  // Paused, the app draws a frame only when something happens, and its
-  // two-second auto-save runs only in a frame: two edits in quick succession
-  // leave the second one unsaved unless an edit is saved when it is made.
+  // eframe saves every 2 s: two edits in quick succession would leave the
+  // second one unsaved unless an edit is saved in the frame that makes it.
   await p.evaluate(() => window.tiltlab.setConfig({ paused: true }));
   for (const tilt of [12, 13]) {
     await p.evaluate((t) => window.tiltlab.setConfig({ tilt_deg: [[0, 0], [t, 0], [0, 0], [-t, 0]] }), tilt);
     await p.waitForFunction((t) => decodeURIComponent(window.location.hash).includes(`[${t}.0,0.0]`), tilt, { timeout: 10000 });
+  }
+  // An edit the share link does not carry (the input sequences), twice:
+  // each is applied at once and saved in the next frame (two animation
+  // frames on, the frame has run).
+  const frame = () => p.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  for (const amplitude of [0.01, 0.03]) {
+    await p.evaluate((a) => window.tiltlab.setConfig({
+      sequences: { doublets: [{ axis: 'yaw', start_s: 0.1, duration_s: 0.4, amplitude_n_m: a }] },
+    }), amplitude);
+    await frame();
   }
   // At once, with no frame in between: a crash saves nothing more.
   await crash(ctx, p);
   const q = await openPage(ctx, url);
   const s = await q.evaluate(() => window.tiltlab.getState());
   assert.deepEqual(s.tilt_deg[1], [13, 0], JSON.stringify(s.tilt_deg));
+  assert.equal(s.sequences.count, 1, JSON.stringify(s.sequences));
+  assert.equal(s.sequences.tables.doublets[0].amplitude_n_m, 0.03, JSON.stringify(s.sequences));
   await q.close();
 });
 
