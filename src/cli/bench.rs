@@ -44,7 +44,7 @@ pub fn run(json: bool, threads: Option<usize>, batch: Option<usize>) -> Result<(
         });
         if let (Some(n), Some(b)) = (batch, batch_steps_per_s) {
             v["batch_vehicles"] = n.into();
-            v["batch_lanes"] = tiltlab::physics::batch::LANES.into();
+            v["batch_lanes"] = tiltlab::physics::batch::lanes().into();
             v["batch_steps_per_s"] = b.into();
             v["batch_ns_per_vehicle_step"] = (1e9 / b).into();
         }
@@ -59,7 +59,7 @@ pub fn run(json: bool, threads: Option<usize>, batch: Option<usize>) -> Result<(
         if let (Some(n), Some(b)) = (batch, batch_steps_per_s) {
             outln!(
                 "batched, {n} vehicles side by side ({} lanes), one thread:",
-                tiltlab::physics::batch::LANES
+                tiltlab::physics::batch::lanes()
             );
             outln!(
                 "  {:.2} million vehicle-steps/s ({:.1} ns per vehicle-step)",

@@ -11,7 +11,8 @@ use tiltlab::physics::{BatchSimulator, Environment, Inputs, Simulator, State, Ve
 
 use crate::common::constant_prop;
 
-/// A mix of vehicles: every preset, tilted variants, a constant propeller,
+/// A mix of vehicles: every preset, tilted variants (enough four-motor
+/// vehicles in a row to fill a group of sixteen lanes), a constant propeller,
 /// rotor drag (never on the fused map), body drag with motor lag and wind,
 /// a hexacopter (another motor count, so another group), an octocopter and
 /// a tricopter, and a lane that diverges.
@@ -22,10 +23,13 @@ fn fleet() -> Vec<(Vehicle, Environment, State)> {
         .iter()
         .map(|p| (p.vehicle(&apc), calm, State::default()))
         .collect();
-    let mut tilted = Preset::VTail.vehicle(&apc);
-    tilted.motors[1].tilt_x_rad = 0.5;
-    tilted.motors[3].tilt_x_rad = -0.5;
-    out.push((tilted, calm, State::default()));
+    for k in 0..14 {
+        let mut tilted = Preset::VTail.vehicle(&apc);
+        let tilt = 0.5 - 0.07 * k as f64;
+        tilted.motors[1].tilt_x_rad = tilt;
+        tilted.motors[3].tilt_x_rad = -tilt;
+        out.push((tilted, calm, State::default()));
+    }
     out.push((
         Preset::Normal.vehicle(&constant_prop()),
         calm,
@@ -82,8 +86,32 @@ fn inputs(base: &[f64], i: usize, k: u64) -> Inputs {
     }
 }
 
+type MakeBatch = fn(Vec<Simulator>) -> BatchSimulator;
+
+/// The batch as this CPU runs it (sixteen lanes to a group with AVX-512),
+/// and with four lanes (the path of other CPUs).
+const BATCHES: [(&str, MakeBatch); 2] = [
+    ("new", BatchSimulator::new),
+    ("narrow", BatchSimulator::narrow),
+];
+
 #[test]
 fn every_lane_gives_its_own_simulators_bits() {
+    assert_eq!(
+        BatchSimulator::new(Vec::new()).group_lanes(),
+        tiltlab::physics::batch::lanes()
+    );
+    assert_eq!(BatchSimulator::narrow(Vec::new()).group_lanes(), 4);
+    for (name, make) in BATCHES {
+        eprintln!(
+            "{name}: {} lanes to a group",
+            make(Vec::new()).group_lanes()
+        );
+        lanes_give_their_simulators_bits(make);
+    }
+}
+
+fn lanes_give_their_simulators_bits(make: MakeBatch) {
     let fleet = fleet();
     let mut base = Vec::new();
     let mut sims = Vec::new();
@@ -95,7 +123,7 @@ fn every_lane_gives_its_own_simulators_bits() {
         sims.push(sim);
     }
     let mut alone = sims.clone();
-    let mut batch = BatchSimulator::new(sims);
+    let mut batch = make(sims);
     let mut alone_err = vec![None; alone.len()];
     let mut stopped_at = vec![None; alone.len()];
     let steps = 1500;
@@ -143,6 +171,12 @@ fn every_lane_gives_its_own_simulators_bits() {
 
 #[test]
 fn a_lane_changed_mid_run_is_followed() {
+    for (_, batch_of) in BATCHES {
+        changed_lane_is_followed(batch_of);
+    }
+}
+
+fn changed_lane_is_followed(batch_of: MakeBatch) {
     // Lane 0's vehicle changes (a motor fails) and lane 1 is reset half-way:
     // the batch's copies follow, and both still equal their simulators.
     let apc = apc_9x45mr();
@@ -155,7 +189,7 @@ fn a_lane_changed_mid_run_is_followed() {
         s
     };
     let mut alone = vec![make(), make(), make()];
-    let mut batch = BatchSimulator::new(alone.clone());
+    let mut batch = batch_of(alone.clone());
     let ins = Inputs {
         rpm: rpm.clone(),
         ..Default::default()

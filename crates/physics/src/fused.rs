@@ -44,7 +44,7 @@ pub(crate) struct FusedMotors {
 
 impl Default for FusedMotors {
     fn default() -> Self {
-        let zero = V3::splat(DVec3::ZERO);
+        let zero = V3::from(DVec3::ZERO);
         Self {
             motors: Vec::new(),
             sum: MotorSum {

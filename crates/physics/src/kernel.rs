@@ -7,7 +7,8 @@
 //! [`crate::batch::BatchSimulator`] both step through these
 //! functions, so a lane of a batch gives the one-vehicle simulator's bits.
 
-use crate::lanes::{Lane, Lanes, M3, Q4, V3};
+use crate::lane_io::{put3, LaneIo};
+use crate::lanes::{Lane, M3, Q4, V3};
 
 /// One motor's part of the fused map: its wrench is affine in its clamped J
 /// (see [`crate::fused`]).
@@ -32,10 +33,10 @@ pub(crate) struct MotorMap<T> {
 }
 
 impl<T: Lane> MotorMap<T> {
-    /// Every number zero (a motor that is not there).
+    /// Every number zero (a motor that is not there), made as `like` is.
     #[inline]
-    pub fn zero() -> Self {
-        let z = T::splat(0.0);
+    pub fn zero(like: T) -> Self {
+        let z = like.like(0.0);
         let z3 = V3::new(z, z, z);
         Self {
             dir_body: z3,
@@ -59,22 +60,19 @@ impl<T: Lane> MotorMap<T> {
     }
 }
 
-impl<const N: usize> MotorMap<Lanes<N>> {
+impl<T: LaneIo> MotorMap<T> {
     /// Writes one motor's map into lane `l` (the batch's lanes are
     /// vehicles; the packed step's are motors).
     pub fn put_lane(&mut self, l: usize, m: &MotorMap<f64>) {
-        let put3 = |dst: &mut V3<Lanes<N>>, v: V3<f64>| {
-            (dst.x.0[l], dst.y.0[l], dst.z.0[l]) = (v.x, v.y, v.z);
-        };
-        put3(&mut self.dir_body, m.dir_body);
-        put3(&mut self.r_cross_d, m.r_cross_d);
-        self.inv_n_d.0[l] = m.inv_n_d;
-        self.j_lo.0[l] = m.j_lo;
-        self.j_hi.0[l] = m.j_hi;
-        self.j_floor.0[l] = m.j_floor;
-        self.j_ceil.0[l] = m.j_ceil;
-        put3(&mut self.force_per_j_n, m.force_per_j_n);
-        put3(&mut self.moment_per_j_n_m, m.moment_per_j_n_m);
+        put3(&mut self.dir_body, l, m.dir_body);
+        put3(&mut self.r_cross_d, l, m.r_cross_d);
+        self.inv_n_d.set(l, m.inv_n_d);
+        self.j_lo.set(l, m.j_lo);
+        self.j_hi.set(l, m.j_hi);
+        self.j_floor.set(l, m.j_floor);
+        self.j_ceil.set(l, m.j_ceil);
+        put3(&mut self.force_per_j_n, l, m.force_per_j_n);
+        put3(&mut self.moment_per_j_n_m, l, m.moment_per_j_n_m);
     }
 }
 
@@ -205,7 +203,7 @@ pub(crate) fn rigid_body<T: Lane>(
             T::select(has_drag, dragged.z, force.z),
         );
     }
-    let zero = T::splat(0.0);
+    let zero = w.x.like(0.0);
     let accel_nav = body_from_nav.in_nav_axes(force.scale(body.inv_mass_per_kg))
         + V3::new(zero, zero, body.gravity_m_s2);
     let iw = body.inertia_kg_m2.times(w);
@@ -232,7 +230,7 @@ fn half_product_with_rate<T: Lane>(q: Q4<T>, w: V3<T>) -> Q4<T> {
         z: w0 * z1 + x0 * y1 - y0 * x1,
         w: -(x0 * x1) - y0 * y1 - z0 * z1,
     }
-    .scale(T::splat(0.5))
+    .scale(x1.like(0.5))
 }
 
 /// `s + k d`, an RK4 stage's state.
@@ -250,7 +248,7 @@ pub(crate) fn advanced<T: Lane>(s: &KState<T>, d: &KDeriv<T>, k: T) -> KState<T>
 /// the attitude quaternion renormalised.
 #[inline(always)]
 pub(crate) fn rk4_sum<T: Lane>(s0: &KState<T>, k: [&KDeriv<T>; 4], sixth: T) -> KState<T> {
-    let two = T::splat(2.0);
+    let two = sixth.like(2.0);
     let v = |f: fn(&KDeriv<T>) -> V3<T>| {
         (f(k[0]) + f(k[1]).scale(two) + f(k[2]).scale(two) + f(k[3])).scale(sixth)
     };
@@ -273,7 +271,7 @@ pub(crate) fn rk4_sum<T: Lane>(s0: &KState<T>, k: [&KDeriv<T>; 4], sixth: T) -> 
 #[inline(always)]
 pub(crate) fn within_limits<T: Lane>(s: &KState<T>) -> T::Mask {
     use crate::sim::limits;
-    let below = |x: T, limit: f64| x.within(T::splat(f64::NEG_INFINITY), T::splat(limit * limit));
+    let below = |x: T, limit: f64| x.within(x.like(f64::NEG_INFINITY), x.like(limit * limit));
     let position = below(s.position_nav_m.dot(s.position_nav_m), limits::POSITION_M);
     let speed = below(
         s.velocity_nav_m_s.dot(s.velocity_nav_m_s),
@@ -281,7 +279,7 @@ pub(crate) fn within_limits<T: Lane>(s: &KState<T>) -> T::Mask {
     );
     let rate = below(s.rate_body_rad_s.dot(s.rate_body_rad_s), limits::RATE_RAD_S);
     let q = s.nav_from_body;
-    let finite = |x: T| x.within(T::splat(-f64::MAX), T::splat(f64::MAX));
+    let finite = |x: T| x.within(x.like(-f64::MAX), x.like(f64::MAX));
     let attitude = T::and(
         T::and(finite(q.x), finite(q.y)),
         T::and(finite(q.z), finite(q.w)),
@@ -307,7 +305,7 @@ impl<T: Lane> Rotation<T> {
         let n2 = nav_from_body.norm2();
         Self {
             body_from_nav_scaled: M3::from_quat_homogeneous(nav_from_body, n2).transpose(),
-            inv_norm2: T::splat(1.0).div(n2),
+            inv_norm2: n2.like(1.0).div(n2),
         }
     }
     /// A navigation-frame vector in body axes.
@@ -379,15 +377,15 @@ mod tests {
         let mut yes = 0;
         for chunk in states.chunks(4) {
             let mut lanes = KState {
-                position_nav_m: V3::splat(DVec3::ZERO),
-                velocity_nav_m_s: V3::splat(DVec3::ZERO),
+                position_nav_m: V3::splat(DVec3::ZERO, Lanes::splat(0.0)),
+                velocity_nav_m_s: V3::splat(DVec3::ZERO, Lanes::splat(0.0)),
                 nav_from_body: Q4 {
                     x: Lanes([0.0; 4]),
                     y: Lanes([0.0; 4]),
                     z: Lanes([0.0; 4]),
                     w: Lanes([1.0; 4]),
                 },
-                rate_body_rad_s: V3::splat(DVec3::ZERO),
+                rate_body_rad_s: V3::splat(DVec3::ZERO, Lanes::splat(0.0)),
             };
             for (l, s) in chunk.iter().enumerate() {
                 let put = |v: &mut V3<Lanes<4>>, x: DVec3| {

@@ -12,13 +12,17 @@ use std::ops::{Add, Mul, Neg, Sub};
 
 use glam::{DQuat, DVec3};
 
-/// One number per vehicle: `f64` (one vehicle) or [`Lanes`] (several).
+/// One number per vehicle: `f64` (one vehicle), [`Lanes`] (several), or
+/// AVX-512 registers ([`crate::lanes512`]).
 pub(crate) trait Lane:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {
     /// A yes or no per vehicle.
     type Mask: Copy;
-    fn splat(x: f64) -> Self;
+    /// `x` for every vehicle, made as `self` is made (a register type
+    /// carries the proof that the CPU has its instructions, so a new number
+    /// is made from one that exists).
+    fn like(self, x: f64) -> Self;
     fn sqrt(self) -> Self;
     fn div(self, rhs: Self) -> Self;
     /// `lo <= self <= hi` (false where any is NaN).
@@ -35,12 +39,16 @@ pub(crate) trait Lane:
     fn clamp_between(self, floor: Self, ceil: Self) -> Self;
     /// Each vehicle's `x != 0`.
     fn nonzero(self) -> Self::Mask;
+    /// Vehicle `l`'s answer in a mask.
+    fn yes(m: Self::Mask, l: usize) -> bool;
+    /// The mask as bits, bit `l` for vehicle `l` (at most 32 vehicles).
+    fn bits(m: Self::Mask) -> u32;
 }
 
 impl Lane for f64 {
     type Mask = bool;
     #[inline(always)]
-    fn splat(x: f64) -> Self {
+    fn like(self, x: f64) -> Self {
         x
     }
     #[inline(always)]
@@ -87,6 +95,14 @@ impl Lane for f64 {
     fn nonzero(self) -> bool {
         self != 0.0
     }
+    #[inline(always)]
+    fn yes(m: bool, _l: usize) -> bool {
+        m
+    }
+    #[inline(always)]
+    fn bits(m: bool) -> u32 {
+        u32::from(m)
+    }
 }
 
 /// `L` vehicles' numbers side by side; every operation is lane by lane
@@ -95,6 +111,11 @@ impl Lane for f64 {
 pub(crate) struct Lanes<const L: usize>(pub [f64; L]);
 
 impl<const L: usize> Lanes<L> {
+    /// `x` in every lane.
+    #[inline(always)]
+    pub fn splat(x: f64) -> Self {
+        Self([x; L])
+    }
     #[inline(always)]
     fn map2(self, rhs: Self, f: impl Fn(f64, f64) -> f64) -> Self {
         let mut out = self.0;
@@ -162,7 +183,7 @@ impl<const L: usize> Lane for Lanes<L> {
     /// Per lane, all bits set for yes, none for no (see [`mask_of`]).
     type Mask = [u64; L];
     #[inline(always)]
-    fn splat(x: f64) -> Self {
+    fn like(self, x: f64) -> Self {
         Self([x; L])
     }
     #[inline(always)]
@@ -237,6 +258,14 @@ impl<const L: usize> Lane for Lanes<L> {
         }
         m
     }
+    #[inline(always)]
+    fn yes(m: [u64; L], l: usize) -> bool {
+        m[l] != 0
+    }
+    #[inline(always)]
+    fn bits(m: [u64; L]) -> u32 {
+        (0..L).fold(0, |b, l| b | (u32::from(m[l] != 0) << l))
+    }
 }
 
 /// A 3-vector of lanes (glam's `DVec3` when `T` is `f64`).
@@ -252,9 +281,10 @@ impl<T: Lane> V3<T> {
     pub fn new(x: T, y: T, z: T) -> Self {
         Self { x, y, z }
     }
+    /// `v` for every vehicle, made as `like` is.
     #[inline(always)]
-    pub fn splat(v: DVec3) -> Self {
-        Self::new(T::splat(v.x), T::splat(v.y), T::splat(v.z))
+    pub fn splat(v: DVec3, like: T) -> Self {
+        Self::new(like.like(v.x), like.like(v.y), like.like(v.z))
     }
     #[inline(always)]
     pub fn dot(self, r: Self) -> T {
@@ -335,7 +365,7 @@ impl<T: Lane> Q4<T> {
     /// glam's `DQuat::normalize`: `q * (1 / sqrt(q . q))`.
     #[inline(always)]
     pub fn normalize(self) -> Self {
-        self.scale(T::splat(1.0).div(self.norm2().sqrt()))
+        self.scale(self.w.like(1.0).div(self.norm2().sqrt()))
     }
     /// `q . q`, glam's `length_squared` (in its order).
     #[inline(always)]
@@ -389,7 +419,7 @@ impl<T: Lane> M3<T> {
     #[inline(always)]
     #[cfg(test)]
     pub fn from_quat(q: Q4<T>) -> Self {
-        Self::from_quat_homogeneous(q, T::splat(1.0))
+        Self::from_quat_homogeneous(q, q.w.like(1.0))
     }
     /// `|q|^2` times the rotation of `q / |q|`, for any `q` (`norm2` is
     /// `|q|^2`): glam's formula with its 1 replaced by `|q|^2` (every entry
@@ -434,53 +464,5 @@ impl<T: Lane> M3<T> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use glam::DMat3;
-
-    #[test]
-    fn f64_lanes_give_glams_bits_and_each_lane_its_own() {
-        let q = DQuat::from_xyzw(0.3, -0.5, 0.2, 0.9) * 1.000_000_3;
-        let a = DVec3::new(1.5, -2.25e-3, 7.0e2);
-        let b = DVec3::new(-0.1, 3.3, 1.0 / 3.0);
-        let m = DMat3::from_quat(q);
-        let mine = M3::<f64>::from_quat(q.into());
-        assert_eq!(DVec3::from(mine.mul_vec(a.into())), m * a);
-        assert_eq!(
-            DVec3::from(mine.transpose().mul_vec(b.into())),
-            m.transpose() * b
-        );
-        assert_eq!(DVec3::from(V3::from(a).cross(b.into())), a.cross(b));
-        assert_eq!(V3::from(a).dot(b.into()), a.dot(b));
-        assert_eq!(V3::from(a).length(), a.length());
-        assert_eq!(DQuat::from(Q4::from(q).normalize()), q.normalize());
-        // Four lanes: each equals the same work on its own number.
-        let xs = Lanes([0.1, -3.0, 1e300, f64::NAN]);
-        let ys = Lanes([7.0, 0.0, -1e-300, 2.0]);
-        let prod = (xs * ys + xs - ys).div(ys);
-        for i in 0..4 {
-            let want = (xs.0[i] * ys.0[i] + xs.0[i] - ys.0[i]) / ys.0[i];
-            assert_eq!(prod.0[i].to_bits(), want.to_bits(), "lane {i}");
-        }
-        assert_eq!(
-            xs.within(Lanes([0.0; 4]), Lanes([10.0; 4])),
-            [u64::MAX, 0, 0, 0]
-        );
-        let yes = xs.within(Lanes([-5.0; 4]), Lanes([1e301; 4]));
-        assert_eq!(yes, [u64::MAX, u64::MAX, u64::MAX, 0]);
-        assert!(Lanes::<4>::any(yes) && !Lanes::<4>::any([0; 4]));
-        let picked = Lanes::select(yes, xs, ys);
-        assert_eq!(picked.0[..3], xs.0[..3]);
-        assert_eq!(picked.0[3], 2.0);
-        // Clamping: each lane as clamp_j does it, -0 and NaN kept.
-        let js = [-0.0, 5.0, -5.0, 0.5, f64::NAN, 1.0, -1.0, f64::INFINITY];
-        for pair in js.chunks(4) {
-            let c = Lanes([pair[0], pair[1], pair[2], pair[3]])
-                .clamp_between(Lanes([-1.0; 4]), Lanes([1.0; 4]));
-            for (got, j) in c.0.iter().zip(pair) {
-                let want = crate::propeller::clamp_j(*j, -1.0, 1.0);
-                assert_eq!(got.to_bits(), want.to_bits(), "{j}");
-            }
-        }
-    }
-}
+#[path = "lanes_tests.rs"]
+mod tests;

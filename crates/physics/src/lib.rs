@@ -20,6 +20,7 @@
 pub mod acai;
 pub mod axes;
 pub mod batch;
+mod batch_group;
 pub mod control;
 mod derivative;
 pub mod dynamics;
@@ -28,7 +29,10 @@ pub mod error;
 pub mod frames;
 pub(crate) mod fused;
 pub(crate) mod kernel;
+pub(crate) mod lane_io;
 pub(crate) mod lanes;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod lanes512;
 pub mod mixer;
 pub mod moments;
 pub mod names;

@@ -92,7 +92,7 @@ impl PackedMotors {
         let zero = Lanes([0.0; 4]);
         for group in motors.chunks(MOTORS_PER_CHUNK) {
             let mut c = Chunk {
-                map: MotorMap::zero(),
+                map: MotorMap::zero(zero),
                 per_j: [(zero, zero); MOTORS_PER_CHUNK],
                 len: group.len(),
                 interior: group
