@@ -4,6 +4,7 @@
 
 use glam::DVec3;
 use tiltlab::formats::propeller_csv::apc_9x45mr;
+use tiltlab::physics::batch::Instructions;
 use tiltlab::physics::frames::Frame;
 use tiltlab::physics::presets::Preset;
 use tiltlab::physics::trim::trim;
@@ -86,32 +87,39 @@ fn inputs(base: &[f64], i: usize, k: u64) -> Inputs {
     }
 }
 
-type MakeBatch = fn(Vec<Simulator>) -> BatchSimulator;
+/// Every way this CPU can step a batch's groups (sixteen lanes with
+/// AVX-512, four in an AVX2 register, four in arrays on any CPU): the batch
+/// as this CPU runs it and as other CPUs do.
+fn paths() -> Vec<Instructions> {
+    let p: Vec<Instructions> = Instructions::ALL
+        .into_iter()
+        .filter(|i| i.available())
+        .collect();
+    eprintln!("batch paths on this CPU: {p:?}");
+    p
+}
 
-/// The batch as this CPU runs it (sixteen lanes to a group with AVX-512),
-/// and with four lanes (the path of other CPUs).
-const BATCHES: [(&str, MakeBatch); 2] = [
-    ("new", BatchSimulator::new),
-    ("narrow", BatchSimulator::narrow),
-];
+/// A batch of `sims` stepped by `path`.
+fn batch_of(sims: Vec<Simulator>, path: Instructions) -> BatchSimulator {
+    let b = BatchSimulator::with_instructions(sims, path).unwrap_or_else(|_| panic!("{path:?}"));
+    assert_eq!(b.instructions(), path);
+    assert_eq!(b.group_lanes(), path.lanes());
+    b
+}
 
 #[test]
 fn every_lane_gives_its_own_simulators_bits() {
-    assert_eq!(
-        BatchSimulator::new(Vec::new()).group_lanes(),
-        tiltlab::physics::batch::lanes()
-    );
-    assert_eq!(BatchSimulator::narrow(Vec::new()).group_lanes(), 4);
-    for (name, make) in BATCHES {
-        eprintln!(
-            "{name}: {} lanes to a group",
-            make(Vec::new()).group_lanes()
-        );
-        lanes_give_their_simulators_bits(make);
+    let paths = paths();
+    let best = BatchSimulator::new(Vec::new());
+    assert_eq!(best.instructions(), paths[0], "the fastest this CPU has");
+    assert_eq!(best.group_lanes(), tiltlab::physics::batch::lanes());
+    assert!(paths.contains(&Instructions::Portable), "on any CPU");
+    for path in paths {
+        lanes_give_their_simulators_bits(path);
     }
 }
 
-fn lanes_give_their_simulators_bits(make: MakeBatch) {
+fn lanes_give_their_simulators_bits(path: Instructions) {
     let fleet = fleet();
     let mut base = Vec::new();
     let mut sims = Vec::new();
@@ -123,7 +131,7 @@ fn lanes_give_their_simulators_bits(make: MakeBatch) {
         sims.push(sim);
     }
     let mut alone = sims.clone();
-    let mut batch = make(sims);
+    let mut batch = batch_of(sims, path);
     let mut alone_err = vec![None; alone.len()];
     let mut stopped_at = vec![None; alone.len()];
     let steps = 1500;
@@ -171,12 +179,12 @@ fn lanes_give_their_simulators_bits(make: MakeBatch) {
 
 #[test]
 fn a_lane_changed_mid_run_is_followed() {
-    for (_, batch_of) in BATCHES {
-        changed_lane_is_followed(batch_of);
+    for path in paths() {
+        changed_lane_is_followed(path);
     }
 }
 
-fn changed_lane_is_followed(batch_of: MakeBatch) {
+fn changed_lane_is_followed(path: Instructions) {
     // Lane 0's vehicle changes (a motor fails) and lane 1 is reset half-way:
     // the batch's copies follow, and both still equal their simulators.
     let apc = apc_9x45mr();
@@ -189,7 +197,7 @@ fn changed_lane_is_followed(batch_of: MakeBatch) {
         s
     };
     let mut alone = vec![make(), make(), make()];
-    let mut batch = batch_of(alone.clone());
+    let mut batch = batch_of(alone.clone(), path);
     let ins = Inputs {
         rpm: rpm.clone(),
         ..Default::default()

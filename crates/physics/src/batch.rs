@@ -15,9 +15,10 @@
 //! divergence checks). So a lane's states, motor speeds and errors are its
 //! simulator's, bit for bit (tests/physics/batch.rs).
 //!
-//! A group is sixteen lanes in AVX-512 registers where the CPU has AVX-512
-//! ([`crate::lanes512`]), else four f64 in an array, compiled for the widest
-//! instructions pulp finds (AVX2, SSE2, wasm SIMD).
+//! A group is sixteen lanes in two AVX-512 registers where the CPU has
+//! AVX-512 ([`crate::lanes512`]), four in one AVX2 register where it has
+//! AVX2 ([`crate::lanes256`]), else four f64 in an array, compiled for the
+//! widest instructions pulp finds (SSE2, wasm SIMD): [`Instructions`].
 
 use crate::batch_group::{Group, GroupStep, LaneStates, MAX_LANES};
 use crate::dynamics::State;
@@ -26,17 +27,59 @@ use crate::lane_io::{splat_state, LaneIo};
 use crate::lanes::Lanes;
 use crate::sim::{Inputs, Simulator};
 
-/// Lanes where the CPU has no AVX-512: four f64 (one AVX2 register, two
-/// SSE2 or wasm SIMD registers).
+/// Lanes where the CPU has neither AVX-512 nor AVX2: four f64 (two SSE2
+/// or wasm SIMD registers).
 type Narrow = Lanes<4>;
+
+/// How a batch steps its groups of lanes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Instructions {
+    /// Sixteen lanes a group in two AVX-512 registers a number.
+    Avx512,
+    /// Four lanes a group in one AVX2 register a number.
+    Avx2,
+    /// Four lanes a group in an array of f64, compiled for the widest
+    /// instructions the CPU has (SSE2 at least; wasm SIMD in the browser).
+    Portable,
+}
+
+impl Instructions {
+    /// Widest first.
+    pub const ALL: [Self; 3] = [Self::Avx512, Self::Avx2, Self::Portable];
+
+    /// Whether this CPU has them (found at run time).
+    pub fn available(self) -> bool {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx512 => pulp::x86::V4::try_new().is_some(),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2 => pulp::x86::V3::try_new().is_some(),
+            #[cfg(not(target_arch = "x86_64"))]
+            Self::Avx512 | Self::Avx2 => false,
+            Self::Portable => true,
+        }
+    }
+
+    /// The fastest this CPU has: AVX-512, else AVX2, else the array.
+    pub fn best() -> Self {
+        Self::ALL
+            .into_iter()
+            .find(|i| i.available())
+            .unwrap_or(Self::Portable)
+    }
+
+    /// Vehicles stepped side by side in a group.
+    pub fn lanes(self) -> usize {
+        match self {
+            Self::Avx512 => 16,
+            Self::Avx2 | Self::Portable => 4,
+        }
+    }
+}
 
 /// The vehicles a batch steps side by side on this CPU: 16 with AVX-512, else 4.
 pub fn lanes() -> usize {
-    #[cfg(target_arch = "x86_64")]
-    if pulp::x86::V4::try_new().is_some() {
-        return 16;
-    }
-    4
+    Instructions::best().lanes()
 }
 
 /// Many simulators stepped together (see the module docs).
@@ -55,6 +98,9 @@ pub struct BatchSimulator {
 enum Kind {
     /// Four lanes, compiled for the widest instructions this CPU has (found once).
     Narrow(Groups<Narrow>, pulp::Arch),
+    /// Four lanes in an AVX2 register (the token: this CPU has them).
+    #[cfg(target_arch = "x86_64")]
+    Avx2(Groups<crate::lanes256::Y4>, pulp::x86::V3),
     /// Sixteen lanes in AVX-512 registers (the token: this CPU has them).
     #[cfg(target_arch = "x86_64")]
     Wide(Groups<crate::lanes512::Z16>, pulp::x86::V4),
@@ -136,21 +182,54 @@ impl<T: LaneIo> Groups<T> {
 impl BatchSimulator {
     /// A batch of these simulators (any number, any vehicles; lanes are
     /// grouped in order, a group holding vehicles with the same motor count).
-    /// Sixteen lanes to a group where the CPU has AVX-512, else four.
+    /// Stepped by the fastest [`Instructions`] this CPU has.
     pub fn new(sims: Vec<Simulator>) -> Self {
-        #[cfg(target_arch = "x86_64")]
-        if let Some(simd) = pulp::x86::V4::try_new() {
-            let groups = Groups::new(&sims, crate::lanes512::Z16::zero(simd));
-            return Self::with(sims, Kind::Wide(groups, simd));
-        }
-        Self::narrow(sims)
+        Self::with_instructions(sims, Instructions::best()).unwrap_or_else(Self::portable)
     }
 
-    /// [`Self::new`] with four lanes to a group whatever the CPU: the path
-    /// of CPUs without AVX-512 (the tests check both; the same bits).
-    pub fn narrow(sims: Vec<Simulator>) -> Self {
+    /// [`Self::new`] stepped by `instructions`, or the simulators given
+    /// back where this CPU does not have them (the paths of other CPUs:
+    /// the tests check each this CPU has, for the same bits).
+    pub fn with_instructions(
+        sims: Vec<Simulator>,
+        instructions: Instructions,
+    ) -> Result<Self, Vec<Simulator>> {
+        match instructions {
+            #[cfg(target_arch = "x86_64")]
+            Instructions::Avx512 => {
+                if let Some(simd) = pulp::x86::V4::try_new() {
+                    let groups = Groups::new(&sims, crate::lanes512::Z16::zero(simd));
+                    return Ok(Self::with(sims, Kind::Wide(groups, simd)));
+                }
+            }
+            #[cfg(target_arch = "x86_64")]
+            Instructions::Avx2 => {
+                if let Some(simd) = pulp::x86::V3::try_new() {
+                    let groups = Groups::new(&sims, crate::lanes256::Y4::zero(simd));
+                    return Ok(Self::with(sims, Kind::Avx2(groups, simd)));
+                }
+            }
+            Instructions::Portable => return Ok(Self::portable(sims)),
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => {}
+        }
+        Err(sims)
+    }
+
+    fn portable(sims: Vec<Simulator>) -> Self {
         let groups = Groups::new(&sims, Narrow::splat(0.0));
         Self::with(sims, Kind::Narrow(groups, pulp::Arch::new()))
+    }
+
+    /// The instructions this batch's groups are stepped by.
+    pub fn instructions(&self) -> Instructions {
+        match &self.kind {
+            Kind::Narrow(..) => Instructions::Portable,
+            #[cfg(target_arch = "x86_64")]
+            Kind::Avx2(..) => Instructions::Avx2,
+            #[cfg(target_arch = "x86_64")]
+            Kind::Wide(..) => Instructions::Avx512,
+        }
     }
 
     fn with(sims: Vec<Simulator>, kind: Kind) -> Self {
@@ -164,11 +243,7 @@ impl BatchSimulator {
 
     /// The vehicles stepped side by side in a group (16 or 4).
     pub fn group_lanes(&self) -> usize {
-        match &self.kind {
-            Kind::Narrow(..) => Narrow::N,
-            #[cfg(target_arch = "x86_64")]
-            Kind::Wide(..) => crate::lanes512::Z16::N,
-        }
+        self.instructions().lanes()
     }
 
     pub fn len(&self) -> usize {
@@ -192,6 +267,8 @@ impl BatchSimulator {
         // Its state may change: the next step writes it into the lanes again.
         match &mut self.kind {
             Kind::Narrow(g, _) => g.forget(i),
+            #[cfg(target_arch = "x86_64")]
+            Kind::Avx2(g, _) => g.forget(i),
             #[cfg(target_arch = "x86_64")]
             Kind::Wide(g, _) => g.forget(i),
         }
@@ -230,6 +307,10 @@ impl BatchSimulator {
         let b = (&mut self.sims[..], &mut self.stopped[..], &self.parked[..]);
         match &mut self.kind {
             Kind::Narrow(g, arch) => g.step(b, inputs, &mut newly, |op| arch.dispatch(op)),
+            #[cfg(target_arch = "x86_64")]
+            Kind::Avx2(g, simd) => {
+                g.step(b, inputs, &mut newly, |op| pulp::Simd::vectorize(*simd, op))
+            }
             #[cfg(target_arch = "x86_64")]
             Kind::Wide(g, simd) => {
                 g.step(b, inputs, &mut newly, |op| pulp::Simd::vectorize(*simd, op))

@@ -13,7 +13,7 @@ use std::ops::{Add, Mul, Neg, Sub};
 use glam::{DQuat, DVec3};
 
 /// One number per vehicle: `f64` (one vehicle), [`Lanes`] (several), or
-/// AVX-512 registers ([`crate::lanes512`]).
+/// AVX-512 or AVX2 registers ([`crate::lanes512`], [`crate::lanes256`]).
 pub(crate) trait Lane:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {

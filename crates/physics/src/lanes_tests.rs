@@ -48,3 +48,9 @@ fn f64_lanes_give_glams_bits_and_each_lane_its_own() {
         }
     }
 }
+
+#[test]
+#[cfg(target_arch = "x86_64")]
+fn four_lanes_give_the_bits_of_f64_in_every_operation() {
+    crate::lanes_pair::check_each_lane_gives_the_bits_of_f64(Lanes::<4>::splat(0.0));
+}

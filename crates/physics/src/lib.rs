@@ -32,7 +32,11 @@ pub(crate) mod kernel;
 pub(crate) mod lane_io;
 pub(crate) mod lanes;
 #[cfg(target_arch = "x86_64")]
+pub(crate) mod lanes256;
+#[cfg(target_arch = "x86_64")]
 pub(crate) mod lanes512;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod lanes_pair;
 pub mod mixer;
 pub mod moments;
 pub mod names;
