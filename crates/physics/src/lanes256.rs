@@ -18,6 +18,7 @@ use pulp::x86::V3;
 
 use crate::lane_io::LaneIo;
 use crate::lanes::Lane;
+use crate::lanes_pair::{bit_masks, register_lanes};
 
 /// Four f64 in one AVX register, with the token that proves the CPU has
 /// AVX2.
@@ -101,18 +102,7 @@ impl Lane for Y4 {
     fn all() -> u8 {
         0b1111
     }
-    #[inline(always)]
-    fn and(a: u8, b: u8) -> u8 {
-        a & b
-    }
-    #[inline(always)]
-    fn or(a: u8, b: u8) -> u8 {
-        a | b
-    }
-    #[inline(always)]
-    fn any(m: u8) -> bool {
-        m != 0
-    }
+    bit_masks!(u8);
     /// The bits made a vector mask again (each lane's bit tested), then a
     /// blend. Only body drag takes it.
     #[inline(always)]
@@ -146,28 +136,9 @@ impl Lane for Y4 {
         let a = self.simd.avx;
         self.to_bits(a._mm256_cmp_pd::<_CMP_NEQ_UQ>(self.v, a._mm256_setzero_pd()))
     }
-    #[inline(always)]
-    fn yes(m: u8, l: usize) -> bool {
-        m & (1 << l) != 0
-    }
-    #[inline(always)]
-    fn bits(m: u8) -> u32 {
-        u32::from(m)
-    }
 }
 
-impl LaneIo for Y4 {
-    const N: usize = 4;
-    /// Read and written in place (see [`crate::lanes512`]'s `Z8`).
-    #[inline(always)]
-    fn get(&self, l: usize) -> f64 {
-        pulp::bytemuck::cast_ref::<__m256d, [f64; 4]>(&self.v)[l]
-    }
-    #[inline(always)]
-    fn set(&mut self, l: usize, x: f64) {
-        pulp::bytemuck::cast_mut::<__m256d, [f64; 4]>(&mut self.v)[l] = x;
-    }
-}
+register_lanes!(Y4, __m256d, 4);
 
 impl Y4 {
     /// Zero in every lane.

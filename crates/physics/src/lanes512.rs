@@ -16,7 +16,7 @@ use pulp::x86::V4;
 
 use crate::lane_io::LaneIo;
 use crate::lanes::Lane;
-use crate::lanes_pair::Pair;
+use crate::lanes_pair::{bit_masks, register_lanes, Pair};
 
 /// Eight f64 in one AVX-512 register, with the token that proves the CPU
 /// has AVX-512.
@@ -93,18 +93,7 @@ impl Lane for Z8 {
     fn all() -> u8 {
         u8::MAX
     }
-    #[inline(always)]
-    fn and(a: u8, b: u8) -> u8 {
-        a & b
-    }
-    #[inline(always)]
-    fn or(a: u8, b: u8) -> u8 {
-        a | b
-    }
-    #[inline(always)]
-    fn any(m: u8) -> bool {
-        m != 0
-    }
+    bit_masks!(u8);
     #[inline(always)]
     fn select(m: u8, a: Self, b: Self) -> Self {
         a.with(a.simd.avx512f._mm512_mask_blend_pd(m, b.v, a.v))
@@ -124,29 +113,9 @@ impl Lane for Z8 {
         let f = self.simd.avx512f;
         f._mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(self.v, f._mm512_setzero_pd())
     }
-    #[inline(always)]
-    fn yes(m: u8, l: usize) -> bool {
-        m & (1 << l) != 0
-    }
-    #[inline(always)]
-    fn bits(m: u8) -> u32 {
-        u32::from(m)
-    }
 }
 
-impl LaneIo for Z8 {
-    const N: usize = 8;
-    /// Read and written in place (a whole register's copy changed in one
-    /// lane and read back as a whole stalled on every write).
-    #[inline(always)]
-    fn get(&self, l: usize) -> f64 {
-        pulp::bytemuck::cast_ref::<__m512d, [f64; 8]>(&self.v)[l]
-    }
-    #[inline(always)]
-    fn set(&mut self, l: usize, x: f64) {
-        pulp::bytemuck::cast_mut::<__m512d, [f64; 8]>(&mut self.v)[l] = x;
-    }
-}
+register_lanes!(Z8, __m512d, 8);
 
 /// Sixteen f64 in two AVX-512 registers: lanes 0 to 7, then 8 to 15.
 pub(crate) type Z16 = Pair<Z8>;

@@ -13,6 +13,55 @@ use std::ops::{Add, Mul, Neg, Sub};
 use crate::lane_io::LaneIo;
 use crate::lanes::Lane;
 
+/// The mask operations of a lane type whose masks are bits (bit `l` for
+/// lane `l`), in its `impl Lane`: `and`, `or`, `any`, `yes`, `bits`.
+macro_rules! bit_masks {
+    ($m:ty) => {
+        #[inline(always)]
+        fn and(a: $m, b: $m) -> $m {
+            a & b
+        }
+        #[inline(always)]
+        fn or(a: $m, b: $m) -> $m {
+            a | b
+        }
+        #[inline(always)]
+        fn any(m: $m) -> bool {
+            m != 0
+        }
+        #[inline(always)]
+        fn yes(m: $m, l: usize) -> bool {
+            m & (1 << l) != 0
+        }
+        #[inline(always)]
+        fn bits(m: $m) -> u32 {
+            u32::from(m)
+        }
+    };
+}
+pub(crate) use bit_masks;
+
+/// `impl LaneIo` of a register type whose register is its field `v`, of
+/// type `$reg` holding `$n` f64: each lane read and written in place (a
+/// whole register's copy changed in one lane and read back as a whole
+/// stalled on every write, store forwarding failing).
+macro_rules! register_lanes {
+    ($ty:ty, $reg:ty, $n:literal) => {
+        impl LaneIo for $ty {
+            const N: usize = $n;
+            #[inline(always)]
+            fn get(&self, l: usize) -> f64 {
+                pulp::bytemuck::cast_ref::<$reg, [f64; $n]>(&self.v)[l]
+            }
+            #[inline(always)]
+            fn set(&mut self, l: usize, x: f64) {
+                pulp::bytemuck::cast_mut::<$reg, [f64; $n]>(&mut self.v)[l] = x;
+            }
+        }
+    };
+}
+pub(crate) use register_lanes;
+
 /// One register's lanes, its masks as bits (bit `l` for lane `l`, at most
 /// eight lanes).
 pub(crate) trait Half: LaneIo + Lane<Mask = u8> {}
@@ -98,18 +147,7 @@ impl<H: Half> Lane for Pair<H> {
     fn all() -> u16 {
         join::<H>(H::all(), H::all())
     }
-    #[inline(always)]
-    fn and(a: u16, b: u16) -> u16 {
-        a & b
-    }
-    #[inline(always)]
-    fn or(a: u16, b: u16) -> u16 {
-        a | b
-    }
-    #[inline(always)]
-    fn any(m: u16) -> bool {
-        m != 0
-    }
+    bit_masks!(u16);
     #[inline(always)]
     fn select(m: u16, a: Self, b: Self) -> Self {
         let (lo, hi) = halves::<H>(m);
@@ -125,14 +163,6 @@ impl<H: Half> Lane for Pair<H> {
     #[inline(always)]
     fn nonzero(self) -> u16 {
         join::<H>(self.0.nonzero(), self.1.nonzero())
-    }
-    #[inline(always)]
-    fn yes(m: u16, l: usize) -> bool {
-        m & (1 << l) != 0
-    }
-    #[inline(always)]
-    fn bits(m: u16) -> u32 {
-        u32::from(m)
     }
 }
 
