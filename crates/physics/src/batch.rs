@@ -154,11 +154,19 @@ impl<T: LaneIo> Groups<T> {
         let (sims, stopped, parked) = b;
         for (g, lanes) in self.groups.iter_mut().zip(&mut self.states) {
             let range = g.first..g.first + g.len;
-            let live: [bool; MAX_LANES] = std::array::from_fn(|l| {
-                let i = g.first + l;
-                l < g.len && stopped[i].is_none() && !parked[i]
-            });
-            if !live.iter().any(|l| *l) {
+            // Only the group's own lanes (a group of four is not run
+            // through the sixteen lanes a group may have).
+            let mut live = [false; MAX_LANES];
+            let mut any = false;
+            for (l, (stop, park)) in stopped[range.clone()]
+                .iter()
+                .zip(&parked[range.clone()])
+                .enumerate()
+            {
+                live[l] = stop.is_none() && !park;
+                any |= live[l];
+            }
+            if !any {
                 continue;
             }
             let first = g.first;

@@ -5,7 +5,7 @@ use glam::DVec3;
 use crate::dynamics::State;
 use crate::error::ModelError;
 use crate::kernel::{self, Body, KDeriv, KState, MotorMap, MotorSum};
-use crate::lane_io::{lane_state, put3, put_deriv, put_state, LaneIo};
+use crate::lane_io::{lane_state, put3, put_deriv, put_state, write_lane_state, LaneIo};
 use crate::lanes::V3;
 use crate::sim::{Inputs, Simulator};
 
@@ -125,7 +125,7 @@ impl<T: LaneIo> Group<T> {
             }
             sim.hold(&inputs[l]);
             if !lanes.is_sims[l] {
-                put_state(&mut lanes.state, l, &KState::from(sim.state));
+                put_state(&mut lanes.state, l, &KState::from(*sim.state()));
                 lanes.is_sims[l] = true;
             }
             put3(&mut dist_force, l, sim.held.force_dist_body_n.into());
@@ -160,7 +160,7 @@ impl<T: LaneIo> Group<T> {
             if !live[l] {
                 continue;
             }
-            sim.advance_to(State::from(lane_state(&s, l)), &inputs[l]);
+            sim.advance_with(&inputs[l], |dst| write_lane_state(&s, l, dst));
             // A lane that passed side by side passes its own check (see
             // `within_limits`); any other runs it, for its message.
             if !T::yes(ok, l) {

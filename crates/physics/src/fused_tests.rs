@@ -402,15 +402,15 @@ fn the_packed_step_gives_the_stages_bits() {
                 match portable {
                     Some(s) => {
                         packed += 1;
-                        assert_eq!(bits(s), bits(by_stages.state), "vehicle {n} step {step}");
+                        assert_eq!(bits(s), bits(*by_stages.state()), "vehicle {n} step {step}");
                     }
                     None => declined += 1,
                 }
                 let stepped = sim.step(&inputs);
                 assert_eq!(stepped.is_ok(), kernel.is_ok());
                 assert_eq!(
-                    bits(sim.state),
-                    bits(by_stages.state),
+                    bits(*sim.state()),
+                    bits(*by_stages.state()),
                     "vehicle {n} step {step}"
                 );
                 if stepped.is_err() {

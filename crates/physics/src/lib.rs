@@ -26,6 +26,7 @@ mod derivative;
 pub mod dynamics;
 pub mod effectiveness;
 pub mod error;
+mod flight;
 pub mod frames;
 pub(crate) mod fused;
 pub(crate) mod kernel;

@@ -4,11 +4,12 @@
 
 use glam::DVec3;
 
-use crate::control::{Controller, Gains, Setpoint};
+use crate::control::{Gains, Setpoint};
 use crate::dynamics::State;
 use crate::error::ModelError;
+use crate::flight::Flight;
 use crate::sequences::{Sequence, SequenceDrive};
-use crate::sim::{Inputs, Simulator, StepRecord};
+use crate::sim::{Inputs, StepRecord};
 use crate::trim::trim;
 use crate::vehicle::{Environment, MotorState, Vehicle};
 
@@ -38,10 +39,16 @@ impl<T> Pulse<T> {
     /// compared in steps with a 1e-9 step tolerance, so that a pulse of 0.06 s
     /// at dt = 1 ms covers exactly 60 steps despite decimal rounding.
     pub fn active(&self, k: u64, dt_s: f64) -> bool {
-        let first = (self.start_s / dt_s - 1e-9).ceil();
-        let end = ((self.start_s + self.duration_s) / dt_s - 1e-9).ceil();
+        let (first, end) = self.window(dt_s);
         let k = k as f64;
         first <= k && k < end
+    }
+
+    /// The steps it acts on, `first <= k < end` (as [`Self::active`] compares them).
+    pub(crate) fn window(&self, dt_s: f64) -> (f64, f64) {
+        let first = (self.start_s / dt_s - 1e-9).ceil();
+        let end = ((self.start_s + self.duration_s) / dt_s - 1e-9).ceil();
+        (first, end)
     }
 }
 
@@ -312,166 +319,4 @@ impl Scenario {
         })?;
         Ok((records, outcome))
     }
-}
-
-/// One scenario's flight under way: what [`Scenario::run`] keeps from step
-/// to step besides the simulator (which the caller steps, alone or in a
-/// [`crate::batch::BatchSimulator`]).
-pub(crate) struct Flight<'a> {
-    sc: &'a Scenario,
-    every: u64,
-    pub n_steps: u64,
-    base: Vec<f64>,
-    drive: Option<SequenceDrive>,
-    controller: Option<Controller>,
-    /// Failure events by step (stable: events on the same step apply in file order).
-    failures: Vec<(u64, FailureEvent)>,
-    next_failure: usize,
-    record: StepRecord,
-    written: u64,
-    notes: Vec<String>,
-    /// Why the run stopped early (a divergence), if it did.
-    pub stopped: Option<ModelError>,
-}
-
-impl<'a> Flight<'a> {
-    /// Checks the run, trims, and builds the simulator (reset to the initial state) and controller.
-    pub fn start(sc: &'a Scenario, every: u64) -> Result<(Self, Simulator), ModelError> {
-        for (i, f) in sc.run.failures.iter().enumerate() {
-            f.validate(&format!("run.failures[{i}]"), sc.vehicle.motors.len())?;
-        }
-        let (vehicle, initial, base) = sc.trimmed()?;
-        let drive = sc.run.sequence_drive(&vehicle, &sc.environment, &base)?;
-        let mut sim = Simulator::new(vehicle.clone(), sc.environment, sc.run.dt_s)?;
-        let mut controller = match &sc.controller {
-            Some(g) => Some(Controller::new(&vehicle, &sc.environment, g.clone())?),
-            None => None,
-        };
-        if let Some(c) = &mut controller {
-            c.reset(&initial);
-        }
-        sim.reset(initial, &base);
-        let mut failures: Vec<(u64, FailureEvent)> = sc
-            .run
-            .failures
-            .iter()
-            .map(|f| (f.first_step(sc.run.dt_s), *f))
-            .collect();
-        failures.sort_by_key(|(k, _)| *k);
-        let flight = Self {
-            sc,
-            every: every.max(1),
-            n_steps: sc.run.step_count(),
-            base,
-            drive,
-            controller,
-            failures,
-            next_failure: 0,
-            record: StepRecord {
-                t_s: 0.0,
-                state: initial,
-                motors: Vec::new(),
-            },
-            written: 0,
-            notes: Vec::new(),
-            stopped: None,
-        };
-        Ok((flight, sim))
-    }
-
-    /// Applies the failure events of step `k` to `sim` and writes step `k`'s inputs.
-    pub fn prepare(
-        &mut self,
-        k: u64,
-        sim: &mut Simulator,
-        inputs: &mut Inputs,
-    ) -> Result<(), ModelError> {
-        let sc = self.sc;
-        while self.next_failure < self.failures.len() && self.failures[self.next_failure].0 <= k {
-            let (_, f) = self.failures[self.next_failure];
-            self.next_failure += 1;
-            let note = apply_failure(sc, &f, k, sim, self.controller.as_mut())?;
-            self.notes.push(note);
-        }
-        let drive = self.drive.as_ref();
-        match &mut self.controller {
-            None => sc
-                .run
-                .inputs_with_sequences_at(k, &self.base, drive, inputs),
-            Some(c) => {
-                let rpm = c.update(sim.state(), &sc.run.setpoint_at(k), sc.run.dt_s);
-                sc.run.inputs_with_sequences_at(k, rpm, drive, inputs);
-            }
-        }
-        Ok(())
-    }
-
-    /// Whether step `k` is recorded.
-    pub fn due(&self, k: u64) -> bool {
-        k.is_multiple_of(self.every) || k == self.n_steps
-    }
-
-    /// Hands `sink` step `k`'s record: the state `before` the step and, with
-    /// `motors`, the motors' outputs there (as `sim` holds them).
-    pub fn record<E>(
-        &mut self,
-        k: u64,
-        before: State,
-        sim: &Simulator,
-        motors: bool,
-        sink: &mut impl FnMut(&StepRecord) -> Result<(), E>,
-    ) -> Result<(), E> {
-        self.record.t_s = k as f64 * self.sc.run.dt_s;
-        self.record.state = before;
-        if motors {
-            sim.motor_outputs_into(&mut self.record.motors);
-        } else {
-            self.record.motors.clear();
-        }
-        self.written += 1;
-        sink(&self.record)
-    }
-
-    pub fn outcome(self) -> RunOutcome {
-        RunOutcome {
-            base_rpm: self.base,
-            records: self.written,
-            stopped: self.stopped,
-            notes: self.notes,
-        }
-    }
-}
-
-/// Puts motor `f.motor` in its new state at step `k` and, under the
-/// controller, spreads the work over the motors still working (as PX4
-/// does on a motor failure). Returns what happened, in words.
-fn apply_failure(
-    sc: &Scenario,
-    f: &FailureEvent,
-    k: u64,
-    sim: &mut Simulator,
-    controller: Option<&mut Controller>,
-) -> Result<String, ModelError> {
-    let mut v = sim.vehicle().clone();
-    v.motors[f.motor].state = f.state;
-    sim.set_vehicle(v.clone())?;
-    let what = match f.state {
-        MotorState::Working => "works again".to_owned(),
-        MotorState::Failed => "failed".to_owned(),
-        MotorState::Stuck { rpm } => format!("stuck at {rpm} rpm"),
-    };
-    let mut note = format!(
-        "t = {:.3} s: motor {} {what}",
-        k as f64 * sc.run.dt_s,
-        f.motor + 1
-    );
-    if let Some(c) = controller {
-        match c.reallocate(&v, &sc.environment) {
-            Ok(()) => note.push_str("; the controller now allocates over the working motors"),
-            Err(e) => note.push_str(&format!(
-                "; the controller cannot hold the attitude without it ({e}) and keeps its old allocation"
-            )),
-        }
-    }
-    Ok(note)
 }

@@ -4,7 +4,8 @@
 use crate::batch::BatchSimulator;
 use crate::dynamics::State;
 use crate::error::ModelError;
-use crate::run::{Flight, RunOutcome, Scenario};
+use crate::flight::Flight;
+use crate::run::{RunOutcome, Scenario};
 use crate::sim::{Inputs, StepRecord};
 
 impl Scenario {
@@ -41,13 +42,18 @@ impl Scenario {
         while left > 0 {
             for (l, slot) in flights.iter_mut().enumerate() {
                 let Some((i, f)) = slot else { continue };
-                if let Err(e) = f.prepare(k, batch.sim_mut(l), &mut inputs[l]) {
-                    results[*i] = Some(Err(e.into()));
-                    *slot = None;
-                    batch.park(l);
-                    left -= 1;
-                    continue;
+                // The simulator is borrowed mutably only when a failure
+                // changes it: the batch then writes its state in again.
+                if f.failure_due(k) {
+                    if let Err(e) = f.apply_failures(k, batch.sim_mut(l)) {
+                        results[*i] = Some(Err(e.into()));
+                        *slot = None;
+                        batch.park(l);
+                        left -= 1;
+                        continue;
+                    }
                 }
+                f.write_inputs(k, batch.sim(l).state(), &mut inputs[l]);
                 before[l] = *batch.sim(l).state();
                 if k == f.n_steps {
                     // The last record's outputs, as `run` finds them.

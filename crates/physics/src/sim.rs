@@ -47,17 +47,21 @@ pub struct Simulator {
     pub(crate) model: Model,
     dt_s: f64,
     step_index: u64,
-    pub(crate) state: State,
+    /// The state now, `states[now]`, and the one before it: where
+    /// `outputs_at_before`, the state the last step started at, where
+    /// [`Self::motor_outputs`] finds each motor's output when asked (with
+    /// `held` as that step held it), so that a step does not write them. A
+    /// step writes its new state over the older one and flips `now`
+    /// (the state it started at is not copied).
+    states: [State; 2],
+    now: bool,
+    outputs_at_before: bool,
     /// Actual motor speeds, rpm (they lag the command when a motor time constant is set).
     motor_rpm: Vec<f64>,
     pub(crate) held: Held,
-    /// Each motor's output where [`Self::outputs_at`] is `None` (after
+    /// Each motor's output where `outputs_at_before` is not set (after
     /// [`Self::evaluate`], or kept when the vehicle changed).
     outputs: Vec<MotorOutput>,
-    /// The state at the start of the last step, where
-    /// [`Self::motor_outputs`] finds each motor's output when asked (with
-    /// `held` as that step held it), so that a step does not write them.
-    outputs_at: Option<State>,
     /// The speed commands (rpm, as bits) that `held` was last found for, and
     /// whether that still stands: with no motor lag the same commands give
     /// the same speeds, so [`Self::hold`] need not look again. Kept for up
@@ -129,11 +133,12 @@ impl Simulator {
             model,
             dt_s,
             step_index: 0,
-            state: State::default(),
+            states: [State::default(); 2],
+            now: false,
+            outputs_at_before: false,
             motor_rpm: vec![0.0; n],
             held: Held::default(),
             outputs: vec![MotorOutput::default(); n],
-            outputs_at: None,
             held_command_bits: [0; HELD_COMMANDS],
             held_command_current: false,
             arch: pulp::Arch::new(),
@@ -189,12 +194,12 @@ impl Simulator {
     }
 
     pub fn state(&self) -> &State {
-        &self.state
+        &self.states[usize::from(self.now)]
     }
 
     /// Sets the state and motor speeds (for a reset or a scenario's initial condition).
     pub fn reset(&mut self, state: State, motor_rpm: &[f64]) {
-        self.state = state;
+        self.states[usize::from(self.now)] = state;
         self.step_index = 0;
         self.held_command_current = false;
         for ((dst, src), m) in self
@@ -217,7 +222,7 @@ impl Simulator {
 
     /// Replaces the state, keeping time and motor speeds (undoing a failed step).
     pub fn set_state(&mut self, state: State) {
-        self.state = state;
+        self.states[usize::from(self.now)] = state;
     }
 
     /// Each motor's output at the start of the last step (or at the state
@@ -233,20 +238,22 @@ impl Simulator {
     /// [`Self::motor_outputs`] into `out` (replacing what it held).
     pub fn motor_outputs_into(&self, out: &mut Vec<MotorOutput>) {
         out.clear();
-        match &self.outputs_at {
-            None => out.extend_from_slice(&self.outputs),
-            Some(s) => {
-                out.resize(self.outputs.len(), MotorOutput::default());
-                self.model.outputs_at(s, &self.held, out);
-            }
+        if self.outputs_at_before {
+            out.resize(self.outputs.len(), MotorOutput::default());
+            let s = &self.states[usize::from(!self.now)];
+            self.model.outputs_at(s, &self.held, out);
+        } else {
+            out.extend_from_slice(&self.outputs);
         }
     }
 
     /// Finds the last step's outputs now and keeps them (before what they
     /// depend on, the model or what was held, changes).
     fn keep_outputs(&mut self) {
-        if let Some(s) = self.outputs_at.take() {
-            self.model.outputs_at(&s, &self.held, &mut self.outputs);
+        if self.outputs_at_before {
+            self.outputs_at_before = false;
+            let s = &self.states[usize::from(!self.now)];
+            self.model.outputs_at(s, &self.held, &mut self.outputs);
         }
     }
 
@@ -318,8 +325,8 @@ impl Simulator {
     /// and returns the total motor wrench in body axes.
     pub fn evaluate(&mut self, inputs: &Inputs) -> Wrench {
         self.hold(inputs);
-        self.outputs_at = None;
-        let s = self.state;
+        self.outputs_at_before = false;
+        let s = *self.state();
         let air_body = s.nav_from_body.inverse() * (s.velocity_nav_m_s - self.env.wind_nav_m_s);
         self.model
             .motor_wrench(&self.held, air_body, s.rate_body_rad_s, &mut self.outputs)
@@ -343,7 +350,7 @@ impl Simulator {
     /// the first stage moves each motor to the table's piece around its J.
     pub(crate) fn step_by_stages(&mut self, inputs: &Inputs) -> Result<(), ModelError> {
         let dt = self.dt_s;
-        let s0 = self.state;
+        let s0 = *self.state();
         let ks0 = KState::from(s0);
         let stage = |d: &Deriv, k: f64| State::from(kernel::advanced(&ks0, &KDeriv::from(*d), k));
         let k1 = self.model.derivative_first(&s0, &mut self.held);
@@ -373,7 +380,7 @@ impl Simulator {
             k,
             body: &self.model.body,
             held: &self.held,
-            s0: &self.state,
+            s0: self.state(),
             dt_s: self.dt_s,
         }
     }
@@ -413,6 +420,13 @@ impl Simulator {
     /// by side, [`crate::kernel::within_limits`], and calls [`Self::check`]
     /// only for a lane that may fail).
     pub(crate) fn advance_to(&mut self, s: State, inputs: &Inputs) {
+        self.advance_with(inputs, |dst| *dst = s);
+    }
+
+    /// [`Self::advance_to`], the new state written in place by `put` (a
+    /// batch's lane goes straight from its registers to the simulator).
+    #[inline(always)]
+    pub(crate) fn advance_with(&mut self, inputs: &Inputs, put: impl FnOnce(&mut State)) {
         let dt = self.dt_s;
         // First-order motor lag, exact for a command held over the step.
         let tau = self.vehicle.options.motor_time_constant_s;
@@ -429,13 +443,14 @@ impl Simulator {
             }
         }
         self.step_index += 1;
-        self.outputs_at = Some(self.state);
-        self.state = s;
+        self.now = !self.now;
+        put(&mut self.states[usize::from(self.now)]);
+        self.outputs_at_before = true;
     }
 
     /// Stops a run whose state is non-finite or past [`limits`].
     pub(crate) fn check(&self) -> Result<(), ModelError> {
-        let s = &self.state;
+        let s = self.state();
         let t_s = self.t_s();
         let fail = |message: String| Err(ModelError::Diverged { t_s, message });
         if !s.is_finite() {
