@@ -135,7 +135,7 @@ impl AttainableSet {
         let mut segments = Vec::new();
         for (i, r) in rotors.iter().enumerate() {
             for (k, v) in r.position_body_m.to_array().iter().enumerate() {
-                finite(&format!("rotors[{i}].position_body_m[{k}]"), *v)?;
+                finite(|| format!("rotors[{i}].position_body_m[{k}]"), *v)?;
             }
             let len = r.thrust_dir_body.length();
             if !(len.is_finite() && len > 0.0) {
@@ -148,7 +148,7 @@ impl AttainableSet {
                 &format!("rotors[{i}].torque_to_thrust_m"),
                 r.torque_to_thrust_m,
             )?;
-            let f_max = finite(&format!("rotors[{i}].max_thrust_n"), r.max_thrust_n)?;
+            let f_max = finite(|| format!("rotors[{i}].max_thrust_n"), r.max_thrust_n)?;
             if f_max < 0.0 {
                 return Err(ModelError::invalid(
                     format!("rotors[{i}].max_thrust_n"),

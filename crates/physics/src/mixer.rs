@@ -82,7 +82,7 @@ pub fn mix(
     env.validate()?;
     let n = vehicle.motors.len();
     for (k, v) in request.moment_body_n_m.to_array().iter().enumerate() {
-        finite(&format!("mix.moment_n_m[{k}]"), *v)?;
+        finite(|| format!("mix.moment_n_m[{k}]"), *v)?;
     }
     let max_rpm = positive("mix.max_rpm", request.max_rpm)?;
     if trim_rpm.len() != n {
@@ -111,7 +111,7 @@ pub fn mix(
     let mut f_trim = Vec::with_capacity(n);
     let mut f_max = Vec::with_capacity(n);
     for (i, (m, &r)) in vehicle.motors.iter().zip(trim_rpm).enumerate() {
-        finite(&format!("mix.trim_rpm[{i}]"), r)?;
+        finite(|| format!("mix.trim_rpm[{i}]"), r)?;
         if r > max_rpm || r < 0.0 {
             return Err(ModelError::invalid(
                 "mix.max_rpm",

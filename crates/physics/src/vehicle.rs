@@ -210,7 +210,7 @@ impl Vehicle {
     pub fn validate(&self) -> Result<(), ModelError> {
         positive("vehicle.mass_kg", self.mass_kg)?;
         for (k, v) in self.inertia_kg_m2.to_array().iter().enumerate() {
-            positive(&format!("vehicle.inertia_kg_m2[{k}]"), *v)?;
+            positive(|| format!("vehicle.inertia_kg_m2[{k}]"), *v)?;
         }
         finite("vehicle.rotor_inertia_kg_m2", self.rotor_inertia_kg_m2)?;
         if self.rotor_inertia_kg_m2 < 0.0 {
@@ -233,7 +233,7 @@ impl Vehicle {
         }
         for (i, m) in self.motors.iter().enumerate() {
             for (k, v) in m.position_body_m.to_array().iter().enumerate() {
-                let x = finite(&format!("motors[{i}].position_m[{k}]"), *v)?;
+                let x = finite(|| format!("motors[{i}].position_m[{k}]"), *v)?;
                 if x.abs() > 100.0 {
                     return Err(ModelError::invalid(
                         format!("motors[{i}].position_m[{k}]"),
@@ -242,7 +242,7 @@ impl Vehicle {
                 }
             }
             for (k, v) in [m.tilt_x_rad, m.tilt_y_rad].iter().enumerate() {
-                let deg = finite(&format!("motors[{i}].tilt_deg[{k}]"), *v)?.to_degrees();
+                let deg = finite(|| format!("motors[{i}].tilt_deg[{k}]"), *v)?.to_degrees();
                 if deg.abs() > MAX_TILT_DEG {
                     return Err(ModelError::invalid(
                         format!("motors[{i}].tilt_deg[{k}]"),
@@ -251,11 +251,11 @@ impl Vehicle {
                 }
             }
             positive(
-                &format!("motors[{i}].propeller.diameter_m"),
+                || format!("motors[{i}].propeller.diameter_m"),
                 m.propeller.diameter_m,
             )?;
             if let MotorState::Stuck { rpm } = m.state {
-                let r = finite(&format!("motors[{i}].stuck_rpm"), rpm)?;
+                let r = finite(|| format!("motors[{i}].stuck_rpm"), rpm)?;
                 if !(0.0..=MAX_STUCK_RPM).contains(&r) {
                     return Err(ModelError::invalid(
                         format!("motors[{i}].stuck_rpm"),
@@ -304,7 +304,7 @@ impl Environment {
             ));
         }
         for (k, v) in self.wind_nav_m_s.to_array().iter().enumerate() {
-            finite(&format!("environment.wind_nav_m_s[{k}]"), *v)?;
+            finite(|| format!("environment.wind_nav_m_s[{k}]"), *v)?;
         }
         Ok(())
     }
