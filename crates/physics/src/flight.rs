@@ -121,18 +121,25 @@ impl<'a> Flight<'a> {
 
     /// Writes step `k`'s inputs into `inputs` (which holds what the last
     /// call wrote), the controller reading `state`.
+    #[inline]
     pub fn write_inputs(&mut self, k: u64, state: &State, inputs: &mut Inputs) {
+        // Between two ends every window's comparisons with k, and so the
+        // inputs, stay as they are (a NaN end compares as never, and is
+        // never the next; `inputs_until` stays -inf under a controller or
+        // sequences).
+        if (k as f64) < self.inputs_until {
+            return;
+        }
+        self.write_inputs_anew(k, state, inputs);
+    }
+
+    /// [`Self::write_inputs`] where they may have changed.
+    fn write_inputs_anew(&mut self, k: u64, state: &State, inputs: &mut Inputs) {
         let sc = self.sc;
         let drive = self.drive.as_ref();
         match &mut self.controller {
             None if drive.is_none() => {
-                // Between two ends every window's comparisons with k, and
-                // so the inputs, stay as they are (a NaN end compares as
-                // never, and is never the next).
                 let t = k as f64;
-                if t < self.inputs_until {
-                    return;
-                }
                 sc.run.inputs_at(k, &self.base, inputs);
                 let later = self.edges.iter().copied().filter(|&e| e > t);
                 self.inputs_until = later.fold(f64::INFINITY, f64::min);
@@ -158,13 +165,13 @@ impl<'a> Flight<'a> {
     pub fn record<E>(
         &mut self,
         k: u64,
-        before: State,
+        before: &State,
         sim: &Simulator,
         motors: bool,
         sink: &mut impl FnMut(&StepRecord) -> Result<(), E>,
     ) -> Result<(), E> {
         self.record.t_s = k as f64 * self.sc.run.dt_s;
-        self.record.state = before;
+        self.record.state = *before;
         if motors {
             sim.motor_outputs_into(&mut self.record.motors);
         } else {

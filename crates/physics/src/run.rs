@@ -301,7 +301,7 @@ impl Scenario {
                 sim.evaluate(&inputs);
             }
             if flight.due(k) {
-                flight.record(k, before, &sim, true, &mut sink)?;
+                flight.record(k, &before, &sim, true, &mut sink)?;
             }
             if flight.stopped.is_some() {
                 break;

@@ -2,7 +2,6 @@
 //! records and outcome are those [`Scenario::run`] gives it, bit for bit.
 
 use crate::batch::BatchSimulator;
-use crate::dynamics::State;
 use crate::error::ModelError;
 use crate::flight::Flight;
 use crate::run::{RunOutcome, Scenario};
@@ -36,7 +35,6 @@ impl Scenario {
         let lanes = flights.len();
         let mut batch = BatchSimulator::new(sims);
         let mut inputs = vec![Inputs::default(); lanes];
-        let mut before = vec![State::default(); lanes];
         let mut left = lanes;
         let mut k = 0;
         while left > 0 {
@@ -54,7 +52,6 @@ impl Scenario {
                     }
                 }
                 f.write_inputs(k, batch.sim(l).state(), &mut inputs[l]);
-                before[l] = *batch.sim(l).state();
                 if k == f.n_steps {
                     // The last record's outputs, as `run` finds them.
                     batch.park(l);
@@ -71,7 +68,15 @@ impl Scenario {
                 let i = *i;
                 let mut lane_sink = |r: &StepRecord| sink(i, r);
                 let recorded = if f.due(k) {
-                    f.record(k, before[l], batch.sim(l), motors, &mut lane_sink)
+                    // The state before the step: where a stepped lane's
+                    // last step started, or a last lane's own (evaluated,
+                    // not stepped).
+                    let sim = batch.sim(l);
+                    let before = match sim.last_step_start() {
+                        Some(s) if k < f.n_steps => s,
+                        _ => sim.state(),
+                    };
+                    f.record(k, before, sim, motors, &mut lane_sink)
                 } else {
                     Ok(())
                 };

@@ -197,6 +197,14 @@ impl Simulator {
         &self.states[usize::from(self.now)]
     }
 
+    /// The state the last step started at, where the last step's motor
+    /// outputs are found ([`Self::motor_outputs`]); `None` before any step,
+    /// or after [`Self::evaluate`] or a change of vehicle or environment.
+    pub fn last_step_start(&self) -> Option<&State> {
+        self.outputs_at_before
+            .then(|| &self.states[usize::from(!self.now)])
+    }
+
     /// Sets the state and motor speeds (for a reset or a scenario's initial condition).
     pub fn reset(&mut self, state: State, motor_rpm: &[f64]) {
         self.states[usize::from(self.now)] = state;
