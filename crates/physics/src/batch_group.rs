@@ -5,7 +5,7 @@ use glam::DVec3;
 use crate::dynamics::State;
 use crate::error::ModelError;
 use crate::kernel::{self, Body, KDeriv, KState, MotorMap, MotorSum};
-use crate::lane_io::{lane_state, put3, put_deriv, put_state, write_lane_state, LaneIo};
+use crate::lane_io::{lane_state, put3, put_deriv, put_state, LaneIo};
 use crate::lanes::V3;
 use crate::sim::{Inputs, Simulator};
 
@@ -160,7 +160,7 @@ impl<T: LaneIo> Group<T> {
             if !live[l] {
                 continue;
             }
-            sim.advance_with(&inputs[l], |dst| write_lane_state(&s, l, dst));
+            sim.advance_to(State::from(lane_state(&s, l)), &inputs[l]);
             // A lane that passed side by side passes its own check (see
             // `within_limits`); any other runs it, for its message.
             if !T::yes(ok, l) {

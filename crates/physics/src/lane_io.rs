@@ -94,17 +94,6 @@ pub(crate) fn lane_state<T: LaneIo>(s: &KState<T>, l: usize) -> KState<f64> {
     }
 }
 
-/// Lane `l` of `s` written into `dst`.
-#[inline(always)]
-pub(crate) fn write_lane_state<T: LaneIo>(s: &KState<T>, l: usize, dst: &mut State) {
-    let v = |v: &V3<T>| DVec3::new(v.x.get(l), v.y.get(l), v.z.get(l));
-    dst.position_nav_m = v(&s.position_nav_m);
-    dst.velocity_nav_m_s = v(&s.velocity_nav_m_s);
-    let q = &s.nav_from_body;
-    dst.nav_from_body = glam::DQuat::from_xyzw(q.x.get(l), q.y.get(l), q.z.get(l), q.w.get(l));
-    dst.rate_body_rad_s = v(&s.rate_body_rad_s);
-}
-
 #[inline(always)]
 pub(crate) fn put_deriv<T: LaneIo>(dst: &mut KDeriv<T>, l: usize, d: &KDeriv<f64>) {
     put3(&mut dst.d_position, l, d.d_position);

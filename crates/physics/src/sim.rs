@@ -246,12 +246,12 @@ impl Simulator {
     /// [`Self::motor_outputs`] into `out` (replacing what it held).
     pub fn motor_outputs_into(&self, out: &mut Vec<MotorOutput>) {
         out.clear();
-        if self.outputs_at_before {
-            out.resize(self.outputs.len(), MotorOutput::default());
-            let s = &self.states[usize::from(!self.now)];
-            self.model.outputs_at(s, &self.held, out);
-        } else {
-            out.extend_from_slice(&self.outputs);
+        match self.last_step_start() {
+            Some(s) => {
+                out.resize(self.outputs.len(), MotorOutput::default());
+                self.model.outputs_at(s, &self.held, out);
+            }
+            None => out.extend_from_slice(&self.outputs),
         }
     }
 
@@ -428,13 +428,6 @@ impl Simulator {
     /// by side, [`crate::kernel::within_limits`], and calls [`Self::check`]
     /// only for a lane that may fail).
     pub(crate) fn advance_to(&mut self, s: State, inputs: &Inputs) {
-        self.advance_with(inputs, |dst| *dst = s);
-    }
-
-    /// [`Self::advance_to`], the new state written in place by `put` (a
-    /// batch's lane goes straight from its registers to the simulator).
-    #[inline(always)]
-    pub(crate) fn advance_with(&mut self, inputs: &Inputs, put: impl FnOnce(&mut State)) {
         let dt = self.dt_s;
         // First-order motor lag, exact for a command held over the step.
         let tau = self.vehicle.options.motor_time_constant_s;
@@ -452,7 +445,7 @@ impl Simulator {
         }
         self.step_index += 1;
         self.now = !self.now;
-        put(&mut self.states[usize::from(self.now)]);
+        self.states[usize::from(self.now)] = s;
         self.outputs_at_before = true;
     }
 
