@@ -145,7 +145,7 @@ impl AttainableSet {
                 ));
             }
             finite(
-                &format!("rotors[{i}].torque_to_thrust_m"),
+                || format!("rotors[{i}].torque_to_thrust_m"),
                 r.torque_to_thrust_m,
             )?;
             let f_max = finite(|| format!("rotors[{i}].max_thrust_n"), r.max_thrust_n)?;

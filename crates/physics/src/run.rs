@@ -90,7 +90,7 @@ impl FailureEvent {
 
     /// Checks it against a vehicle of `motors` motors, naming `field`.
     pub fn validate(&self, field: &str, motors: usize) -> Result<(), ModelError> {
-        crate::error::finite(&format!("{field}.start_s"), self.start_s)?;
+        crate::error::finite(|| format!("{field}.start_s"), self.start_s)?;
         if self.start_s < 0.0 {
             return Err(ModelError::invalid(
                 format!("{field}.start_s"),
@@ -104,7 +104,7 @@ impl FailureEvent {
             ));
         }
         if let MotorState::Stuck { rpm } = self.state {
-            let r = crate::error::finite(&format!("{field}.stuck_rpm"), rpm)?;
+            let r = crate::error::finite(|| format!("{field}.stuck_rpm"), rpm)?;
             if !(0.0..=crate::vehicle::MAX_STUCK_RPM).contains(&r) {
                 return Err(ModelError::invalid(
                     format!("{field}.stuck_rpm"),

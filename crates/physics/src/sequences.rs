@@ -164,14 +164,14 @@ impl Sequence {
     /// Checks every value against a vehicle of `motors` motors flown at
     /// `dt_s`, naming `field.key` of the bad one.
     pub fn validate(&self, field: &str, motors: usize, dt_s: f64) -> Result<(), ModelError> {
-        let start = finite(&format!("{field}.start_s"), self.start_s)?;
+        let start = finite(|| format!("{field}.start_s"), self.start_s)?;
         if start < 0.0 {
             return Err(ModelError::invalid(
                 format!("{field}.start_s"),
                 format!("must not be negative, got {start}"),
             ));
         }
-        positive(&format!("{field}.duration_s"), self.duration_s)?;
+        positive(|| format!("{field}.duration_s"), self.duration_s)?;
         let amplitude_key = format!("{field}.{}", self.channel.amplitude_key());
         let a = finite(&amplitude_key, self.amplitude)?;
         if a.abs() > MAX_AMPLITUDE {
@@ -191,7 +191,7 @@ impl Sequence {
         if let Shape::Chirp { start_hz, end_hz } = self.shape {
             let most = MAX_CHIRP_FRACTION_OF_RATE / dt_s;
             for (key, f) in [("start_hz", start_hz), ("end_hz", end_hz)] {
-                let f = finite(&format!("{field}.{key}"), f)?;
+                let f = finite(|| format!("{field}.{key}"), f)?;
                 if !(0.0..=most).contains(&f) {
                     return Err(ModelError::invalid(
                         format!("{field}.{key}"),
