@@ -5,6 +5,7 @@
 //! physics core through [`live::LiveSim`].
 
 pub mod config;
+pub mod crisp;
 pub mod error;
 pub mod frame_history;
 pub mod help;
@@ -461,6 +462,9 @@ impl eframe::App for TiltlabApp {
             }
         }
         self.run_actions(ui.ctx());
+        // The panels' hairlines (grid lines, separators) as the pixels they
+        // show: the same picture, a third fewer pixels for a software rasteriser.
+        crisp::hairlines_to_rects(ui.ctx(), egui::LayerId::background());
         if fragment_changed || self.live.paused {
             self.save_if_changed(frame);
         }

@@ -9,6 +9,8 @@ mod gpu;
 #[cfg(not(target_arch = "wasm32"))]
 mod app_ui;
 #[cfg(not(target_arch = "wasm32"))]
+mod crisp;
+#[cfg(not(target_arch = "wasm32"))]
 mod egui_shader;
 mod first_use;
 mod fonts;

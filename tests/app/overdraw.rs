@@ -16,7 +16,7 @@ use crate::app_ui::harness;
 type ClipEdge = (fn(Pos2, Rect) -> f32, fn(Pos2, Pos2, Rect) -> Pos2);
 
 /// Area of the part of triangle `t` inside `clip` (Sutherland-Hodgman).
-fn clipped_area(t: [Pos2; 3], clip: Rect) -> f32 {
+pub fn clipped_area(t: [Pos2; 3], clip: Rect) -> f32 {
     let mut poly: Vec<Pos2> = t.to_vec();
     let edges: [ClipEdge; 4] = [
         (|p, r| p.x - r.min.x, |a, b, r| cut_x(a, b, r.min.x)),
@@ -142,8 +142,14 @@ fn the_default_frame_fills_the_window_about_once() {
     // `show_background` off), and the 3D view has no background of its own.
     // 0.145 layers, from 1.34 with those fills (menu 1.08, side panel 1.25,
     // view 1.03, plots 1.79; 0.10, 0.26, 0.03 and 0.80 with the plots' fill
-    // kept; now 0.10, 0.26, 0.03 and 0.21).
+    // kept; then 0.10, 0.26, 0.03 and 0.21). The hairlines (grid lines,
+    // separators) drawn as the pixels they show (`app::crisp`): 0.123 layers,
+    // 0.08, 0.25, 0.03 and 0.15.
     assert!(f.layers < 0.3, "{} layers: {f:?}", f.layers);
+    assert!(
+        f.region_layers[3] < 0.18,
+        "the plots' grid lines are feathered again: {f:?}"
+    );
     // No region is painted over more than about half (a full-window layer
     // costs SwiftShader about 6 to 10 ms).
     for (k, l) in f.region_layers.iter().enumerate() {

@@ -1,0 +1,160 @@
+//! Hairlines drawn as the pixels they show (issue 13 part 5).
+//!
+//! egui anti-aliases every stroke with a feathered edge: a horizontal or
+//! vertical line one pixel wide becomes a strip three pixels wide with end
+//! caps, whose outer vertices are transparent. egui snaps such a line's
+//! centre to a pixel centre, so the neighbouring pixels' centres lie exactly
+//! on the transparent edges: they are rasterised and blended with nothing.
+//! On a GPU that costs nothing. On a software rasteriser (SwiftShader under
+//! a browser without a GPU, lavapipe natively) a frame's time is mostly what
+//! its small triangles cover, written or not, and the plots' grid lines and
+//! the panels' separators were a third of the pixels egui asked for
+//! (`tests/app/overdraw.rs`).
+//!
+//! [`hairlines_to_rects`] replaces each such line, after the frame's layout,
+//! by the one-pixel-wide rectangle of exactly the pixels the feathered line
+//! paints in full, in its colour. The picture is the same pixel for pixel
+//! (`tests/app/crisp.rs` renders the default window both ways); lines of any
+//! other width, slanted lines and fractional scales are left to egui.
+
+use egui::emath::GuiRounding;
+use egui::epaint::{ClippedShape, Color32, Mesh, Pos2, Rect, Shape, Stroke, WHITE_UV};
+
+/// Replaces the hairlines of `layer` (see the module's text); returns how
+/// many it replaced.
+pub fn hairlines_to_rects(ctx: &egui::Context, layer: egui::LayerId) -> usize {
+    let ppp = ctx.pixels_per_point();
+    let options = ctx.tessellation_options(|o| *o);
+    if !options.feathering
+        || options.feathering_size_in_pixels != 1.0
+        || !options.round_line_segments_to_pixels
+    {
+        return 0;
+    }
+    let mut replaced = 0;
+    ctx.graphics_mut(|g| {
+        let Some(list) = g.get_mut(layer) else {
+            return;
+        };
+        for i in 0..list.next_idx().0 {
+            list.mutate_shape(egui::layers::ShapeIdx(i), |c: &mut ClippedShape| {
+                replaced += replace(&mut c.shape, ppp);
+            });
+        }
+    });
+    replaced
+}
+
+fn replace(shape: &mut Shape, ppp: f32) -> usize {
+    match shape {
+        Shape::Vec(shapes) => shapes.iter_mut().map(|s| replace(s, ppp)).sum(),
+        Shape::LineSegment { points, stroke } => match hairline_rect(*points, *stroke, ppp) {
+            Some(rect) => {
+                let mut mesh = Mesh::default();
+                mesh.add_colored_rect(rect, stroke.color);
+                debug_assert!(mesh.vertices.iter().all(|v| v.uv == WHITE_UV));
+                *shape = Shape::Mesh(mesh.into());
+                1
+            }
+            None => 0,
+        },
+        _ => 0,
+    }
+}
+
+/// The rectangle (points) of the pixels that egui's tessellator paints in
+/// full for the line segment `points`, when that is all it paints: a
+/// horizontal or vertical line exactly one pixel wide, in one colour. Its
+/// rounding is the tessellator's (`Tessellator::tessellate_line_segment`
+/// with one pixel of feathering): the centre to a pixel centre, each end a
+/// quarter pixel inwards and then to a pixel centre; the strip runs between
+/// the two end centres, and its caps fade to nothing within a pixel beyond
+/// them, so the pixels painted are those whose centres lie from one end to
+/// the other.
+fn hairline_rect(points: [Pos2; 2], stroke: Stroke, ppp: f32) -> Option<Rect> {
+    if stroke.width * ppp != 1.0 || stroke.color == Color32::TRANSPARENT {
+        return None;
+    }
+    let [mut a, mut b] = points;
+    if !(a.x.is_finite() && a.y.is_finite() && b.x.is_finite() && b.y.is_finite()) {
+        return None;
+    }
+    let quarter = 0.25 / ppp;
+    let half = 0.5 / ppp;
+    let along = |a: &mut f32, b: &mut f32| {
+        if *a < *b {
+            *a = (*a + quarter).round_to_pixel_center(ppp);
+            *b = (*b - quarter).round_to_pixel_center(ppp);
+        } else {
+            *a = (*a - quarter).round_to_pixel_center(ppp);
+            *b = (*b + quarter).round_to_pixel_center(ppp);
+        }
+    };
+    if a.x == b.x && a.y != b.y {
+        let mut x = a.x;
+        stroke.round_center_to_pixel(ppp, &mut x);
+        along(&mut a.y, &mut b.y);
+        if a.y == b.y {
+            return None;
+        }
+        let (y0, y1) = (a.y.min(b.y), a.y.max(b.y));
+        Some(Rect::from_min_max(
+            egui::pos2(x - half, y0 - half),
+            egui::pos2(x + half, y1 + half),
+        ))
+    } else if a.y == b.y && a.x != b.x {
+        let mut y = a.y;
+        stroke.round_center_to_pixel(ppp, &mut y);
+        along(&mut a.x, &mut b.x);
+        if a.x == b.x {
+            return None;
+        }
+        let (x0, x1) = (a.x.min(b.x), a.x.max(b.x));
+        Some(Rect::from_min_max(
+            egui::pos2(x0 - half, y - half),
+            egui::pos2(x1 + half, y + half),
+        ))
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_vertical_hairline_is_its_pixel_column_from_end_centre_to_end_centre() {
+        let s = Stroke::new(1.0, Color32::WHITE);
+        let r = hairline_rect([egui::pos2(10.3, 2.0), egui::pos2(10.3, 7.9)], s, 1.0).unwrap();
+        // Centre 10.5; ends 2.25 -> 2.5 and 7.65 -> 7.5: rows 2 to 7.
+        assert_eq!(
+            r,
+            Rect::from_min_max(egui::pos2(10.0, 2.0), egui::pos2(11.0, 8.0))
+        );
+        // Reversed ends give the same pixels.
+        let back = hairline_rect([egui::pos2(10.3, 7.9), egui::pos2(10.3, 2.0)], s, 1.0);
+        assert_eq!(back, Some(r));
+    }
+
+    #[test]
+    fn only_one_pixel_wide_axis_lines_are_replaced() {
+        let one = Stroke::new(1.0, Color32::WHITE);
+        let (p, q) = (egui::pos2(1.0, 1.0), egui::pos2(40.0, 1.0));
+        assert!(hairline_rect([p, q], one, 1.0).is_some());
+        assert!(
+            hairline_rect([p, egui::pos2(40.0, 2.0)], one, 1.0).is_none(),
+            "slanted"
+        );
+        assert!(hairline_rect([p, q], Stroke::new(1.5, Color32::WHITE), 1.0).is_none());
+        assert!(
+            hairline_rect([p, q], one, 1.25).is_none(),
+            "1.25 px at 125 %"
+        );
+        assert!(hairline_rect([p, q], Stroke::new(0.5, Color32::WHITE), 2.0).is_some());
+        assert!(hairline_rect([p, p], one, 1.0).is_none(), "a point");
+        assert!(hairline_rect([p, q], Stroke::new(1.0, Color32::TRANSPARENT), 1.0).is_none());
+        let nan = egui::pos2(f32::NAN, 1.0);
+        assert!(hairline_rect([nan, q], one, 1.0).is_none());
+    }
+}
