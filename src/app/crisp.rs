@@ -75,66 +75,63 @@ fn hairline_rect(points: [Pos2; 2], stroke: Stroke, ppp: f32) -> Option<Rect> {
     if stroke.width * ppp != 1.0 || stroke.color == Color32::TRANSPARENT {
         return None;
     }
-    let [mut a, mut b] = points;
+    let [a, b] = points;
     if !(a.x.is_finite() && a.y.is_finite() && b.x.is_finite() && b.y.is_finite()) {
         return None;
     }
-    let quarter = 0.25 / ppp;
-    let half = 0.5 / ppp;
-    let along = |a: &mut f32, b: &mut f32| {
-        if *a < *b {
-            *a = (*a + quarter).round_to_pixel_center(ppp);
-            *b = (*b - quarter).round_to_pixel_center(ppp);
-        } else {
-            *a = (*a - quarter).round_to_pixel_center(ppp);
-            *b = (*b + quarter).round_to_pixel_center(ppp);
-        }
-    };
-    if a.x == b.x && a.y != b.y {
-        let mut x = a.x;
-        stroke.round_center_to_pixel(ppp, &mut x);
-        along(&mut a.y, &mut b.y);
-        if a.y == b.y {
-            return None;
-        }
-        let (y0, y1) = (a.y.min(b.y), a.y.max(b.y));
-        Some(Rect::from_min_max(
-            egui::pos2(x - half, y0 - half),
-            egui::pos2(x + half, y1 + half),
-        ))
-    } else if a.y == b.y && a.x != b.x {
-        let mut y = a.y;
-        stroke.round_center_to_pixel(ppp, &mut y);
-        along(&mut a.x, &mut b.x);
-        if a.x == b.x {
-            return None;
-        }
-        let (x0, x1) = (a.x.min(b.x), a.x.max(b.x));
-        Some(Rect::from_min_max(
-            egui::pos2(x0 - half, y - half),
-            egui::pos2(x1 + half, y + half),
-        ))
-    } else {
-        None
+    let vertical = a.x == b.x && a.y != b.y;
+    let horizontal = a.y == b.y && a.x != b.x;
+    if !(vertical || horizontal) {
+        return None;
     }
+    // Across and along the line: x and y for a vertical one, y and x for a
+    // horizontal one.
+    let turn = |p: Pos2| if vertical { p } else { egui::pos2(p.y, p.x) };
+    let [a, b] = points.map(turn);
+    let mut across = a.x;
+    stroke.round_center_to_pixel(ppp, &mut across);
+    let (quarter, half) = (0.25 / ppp, 0.5 / ppp);
+    let start = (a.y.min(b.y) + quarter).round_to_pixel_center(ppp);
+    let end = (a.y.max(b.y) - quarter).round_to_pixel_center(ppp);
+    if start >= end {
+        return None;
+    }
+    let min = turn(egui::pos2(across - half, start - half));
+    let max = turn(egui::pos2(across + half, end + half));
+    Some(Rect::from_min_max(min, max))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn rect(x0: f32, y0: f32, x1: f32, y1: f32) -> Rect {
+        Rect::from_min_max(egui::pos2(x0, y0), egui::pos2(x1, y1))
+    }
+
     #[test]
     fn a_vertical_hairline_is_its_pixel_column_from_end_centre_to_end_centre() {
         let s = Stroke::new(1.0, Color32::WHITE);
         let r = hairline_rect([egui::pos2(10.3, 2.0), egui::pos2(10.3, 7.9)], s, 1.0).unwrap();
         // Centre 10.5; ends 2.25 -> 2.5 and 7.65 -> 7.5: rows 2 to 7.
-        assert_eq!(
-            r,
-            Rect::from_min_max(egui::pos2(10.0, 2.0), egui::pos2(11.0, 8.0))
-        );
+        assert_eq!(r, rect(10.0, 2.0, 11.0, 8.0));
         // Reversed ends give the same pixels.
         let back = hairline_rect([egui::pos2(10.3, 7.9), egui::pos2(10.3, 2.0)], s, 1.0);
         assert_eq!(back, Some(r));
+    }
+
+    #[test]
+    fn a_horizontal_hairline_is_its_pixel_row() {
+        let s = Stroke::new(1.0, Color32::WHITE);
+        let r = hairline_rect([egui::pos2(30.9, 4.6), egui::pos2(3.0, 4.6)], s, 1.0).unwrap();
+        // Centre 4.5; ends 3.25 -> 3.5 and 30.65 -> 30.5: columns 3 to 30.
+        assert_eq!(r, rect(3.0, 4.0, 31.0, 5.0));
+        // At 200 %, half a point wide: one pixel, ends a quarter pixel in.
+        let thin = Stroke::new(0.5, Color32::WHITE);
+        let r = hairline_rect([egui::pos2(3.0, 4.6), egui::pos2(30.9, 4.6)], thin, 2.0).unwrap();
+        assert_eq!(r, rect(3.0, 4.5, 31.0, 5.0));
+        // Shorter than a pixel once its ends are rounded: left to egui.
+        assert!(hairline_rect([egui::pos2(1.0, 4.6), egui::pos2(1.1, 4.6)], s, 1.0).is_none());
     }
 
     #[test]

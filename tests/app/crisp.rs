@@ -2,11 +2,10 @@
 //! (`tiltlab::app::crisp`): the picture stays the same pixel for pixel, with
 //! fewer pixels covered (issue 13 part 5).
 
-use eframe::egui_wgpu::{self, wgpu, RendererOptions, ScreenDescriptor};
+use eframe::egui_wgpu::RendererOptions;
 use egui::epaint::{ClippedPrimitive, Primitive};
 
 use tiltlab::app::crisp::hairlines_to_rects;
-use tiltlab::app::view::render::{read_back_rgba, readable_target};
 
 use crate::gpu;
 
@@ -86,52 +85,15 @@ fn frame(ppp: f32, crisp: bool) -> (Vec<ClippedPrimitive>, egui::FullOutput, usi
     (prims, out, replaced)
 }
 
-fn render(prims: &[ClippedPrimitive], out: &mut egui::FullOutput) -> gpu::Image {
-    let (device, queue, _) = gpu::device();
-    let (w, h) = (400_u32, 300_u32);
-    let format = wgpu::TextureFormat::Rgba8Unorm;
-    let mut renderer = egui_wgpu::Renderer::new(&device, format, RendererOptions::default());
-    for (id, deltas) in &out.textures_delta.set {
-        for delta in deltas {
-            renderer.update_texture(&device, &queue, *id, delta);
-        }
-    }
-    let screen = ScreenDescriptor {
-        size_in_pixels: [w, h],
-        pixels_per_point: out.pixels_per_point,
-    };
-    let size = wgpu::Extent3d {
-        width: w,
-        height: h,
-        depth_or_array_layers: 1,
-    };
-    let target = readable_target(&device, "crisp test", size, format);
-    let view = target.create_view(&Default::default());
-    let mut encoder = device.create_command_encoder(&Default::default());
-    let extra = renderer.update_buffers(&device, &queue, &mut encoder, prims, &screen);
-    assert!(extra.is_empty());
-    {
-        let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: None,
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(gpu::BACKGROUND),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            ..Default::default()
-        });
-        renderer.render(&mut pass.forget_lifetime(), prims, &screen);
-    }
-    let rgba = read_back_rgba(&device, &queue, encoder, &target).unwrap();
-    gpu::Image {
-        width: w,
-        height: h,
-        rgba,
-    }
+fn render(prims: &[ClippedPrimitive], out: &egui::FullOutput) -> gpu::Image {
+    let options = RendererOptions::default();
+    gpu::render_egui(
+        prims,
+        &out.textures_delta,
+        out.pixels_per_point,
+        (400, 300),
+        options,
+    )
 }
 
 /// Pixels the triangles of `prims` cover, clipped, counted once per triangle.
@@ -151,16 +113,16 @@ fn covered(prims: &[ClippedPrimitive]) -> f32 {
 #[test]
 fn hairlines_as_rectangles_draw_the_same_pixels() {
     for ppp in [1.0, 2.0] {
-        let (feathered, mut out_a, none) = frame(ppp, false);
-        let (crisp, mut out_b, replaced) = frame(ppp, true);
+        let (feathered, out_a, none) = frame(ppp, false);
+        let (crisp, out_b, replaced) = frame(ppp, true);
         assert_eq!(none, 0);
         // 48 painter hairlines, two separators and the plot's grid lines.
         // The 48 painter hairlines; at 100 % also the separators and the
         // plot's grid lines (one point wide, so two pixels at 200 %: left to egui).
         let want = if ppp == 1.0 { 51 } else { 48 };
         assert!(replaced >= want, "{ppp}: {replaced} replaced");
-        let a = render(&feathered, &mut out_a);
-        let b = render(&crisp, &mut out_b);
+        let a = render(&feathered, &out_a);
+        let b = render(&crisp, &out_b);
         let bg = a.px(399, 299);
         let drawn = a.rgba.chunks_exact(4).filter(|p| p[..3] != bg[..3]).count();
         assert!(drawn > 5000, "{ppp}: the frame shows lines: {drawn} pixels");

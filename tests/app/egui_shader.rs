@@ -4,9 +4,7 @@
 //! `textureLoad`s, which software rasterisers run for every fragment), it
 //! validates, and it draws what egui's own shader draws.
 
-use eframe::egui_wgpu::{self, wgpu, RendererOptions, ScreenDescriptor};
-
-use tiltlab::app::view::render::{read_back_rgba, readable_target};
+use eframe::egui_wgpu::{self, RendererOptions};
 
 use crate::gpu;
 
@@ -47,7 +45,6 @@ fn the_app_shader_samples_with_the_hardware_only() {
 /// A frame with text, filled and stroked shapes and a linearly filtered
 /// image drawn at a fractional scale, through a renderer with `options`.
 fn draw(options: RendererOptions) -> gpu::Image {
-    let (device, queue, _) = gpu::device();
     let ctx = egui::Context::default();
     let (w, h) = (320_u32, 200_u32);
     let input = egui::RawInput {
@@ -84,50 +81,13 @@ fn draw(options: RendererOptions) -> gpu::Image {
     });
     let mut out = out;
     let prims = ctx.tessellate(std::mem::take(&mut out.shapes), out.pixels_per_point);
-    let format = wgpu::TextureFormat::Rgba8Unorm;
-    let mut renderer = egui_wgpu::Renderer::new(&device, format, options);
-    for (id, deltas) in &out.textures_delta.set {
-        for delta in deltas {
-            renderer.update_texture(&device, &queue, *id, delta);
-        }
-    }
-    out.textures_delta.clear();
-    let screen = ScreenDescriptor {
-        size_in_pixels: [w, h],
-        pixels_per_point: out.pixels_per_point,
-    };
-    let size = wgpu::Extent3d {
-        width: w,
-        height: h,
-        depth_or_array_layers: 1,
-    };
-    let target = readable_target(&device, "egui shader test", size, format);
-    let view = target.create_view(&Default::default());
-    let mut encoder = device.create_command_encoder(&Default::default());
-    let extra = renderer.update_buffers(&device, &queue, &mut encoder, &prims, &screen);
-    assert!(extra.is_empty());
-    {
-        let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: None,
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(gpu::BACKGROUND),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            ..Default::default()
-        });
-        renderer.render(&mut pass.forget_lifetime(), &prims, &screen);
-    }
-    let rgba = read_back_rgba(&device, &queue, encoder, &target).unwrap();
-    gpu::Image {
-        width: w,
-        height: h,
-        rgba,
-    }
+    gpu::render_egui(
+        &prims,
+        &out.textures_delta,
+        out.pixels_per_point,
+        (w, h),
+        options,
+    )
 }
 
 #[test]

@@ -1,8 +1,8 @@
 //! A headless wgpu device on a software adapter (lavapipe or llvmpipe).
 #![allow(dead_code)]
 
-use eframe::egui_wgpu::wgpu;
-use tiltlab::app::view::render::render_offscreen;
+use eframe::egui_wgpu::{self, wgpu, RendererOptions, ScreenDescriptor};
+use tiltlab::app::view::render::{read_back_rgba, readable_target, render_offscreen};
 use tiltlab::app::view::scene::Mesh;
 
 pub fn device() -> (wgpu::Device, wgpu::Queue, String) {
@@ -95,4 +95,60 @@ pub fn render(
 /// The thrust arrows' yellow (sRGB of linear (1, 0.85, 0)), lit or in shade.
 pub fn is_thrust_yellow(p: [u8; 4]) -> bool {
     p[0] > 120 && p[1] > 100 && p[2] < 60 && (p[0] as i32 - p[1] as i32).abs() < 70
+}
+
+/// egui's tessellated frame `prims` (with the textures of `textures`)
+/// rendered by egui-wgpu's renderer with `options` into a `w` x `h`
+/// RGBA8 image cleared to [`BACKGROUND`], as the app's frame is.
+pub fn render_egui(
+    prims: &[egui::ClippedPrimitive],
+    textures: &egui::TexturesDelta,
+    pixels_per_point: f32,
+    (w, h): (u32, u32),
+    options: RendererOptions,
+) -> Image {
+    let (device, queue, _) = device();
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let mut renderer = egui_wgpu::Renderer::new(&device, format, options);
+    for (id, deltas) in &textures.set {
+        for delta in deltas {
+            renderer.update_texture(&device, &queue, *id, delta);
+        }
+    }
+    let screen = ScreenDescriptor {
+        size_in_pixels: [w, h],
+        pixels_per_point,
+    };
+    let size = wgpu::Extent3d {
+        width: w,
+        height: h,
+        depth_or_array_layers: 1,
+    };
+    let target = readable_target(&device, "egui test frame", size, format);
+    let view = target.create_view(&Default::default());
+    let mut encoder = device.create_command_encoder(&Default::default());
+    let extra = renderer.update_buffers(&device, &queue, &mut encoder, prims, &screen);
+    assert!(extra.is_empty());
+    {
+        let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: None,
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(BACKGROUND),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            ..Default::default()
+        });
+        renderer.render(&mut pass.forget_lifetime(), prims, &screen);
+    }
+    let rgba = read_back_rgba(&device, &queue, encoder, &target).unwrap();
+    Image {
+        width: w,
+        height: h,
+        rgba,
+    }
 }
