@@ -14,8 +14,9 @@
 //! [`hairlines_to_rects`] replaces each such line, after the frame's layout,
 //! by the one-pixel-wide rectangle of exactly the pixels the feathered line
 //! paints in full, in its colour. The picture is the same pixel for pixel
-//! (`tests/app/crisp.rs` renders the default window both ways); lines of any
-//! other width, slanted lines and fractional scales are left to egui.
+//! (`tests/app/crisp.rs` renders egui_plot grids, separators and hairlines
+//! both ways at 100 % and 200 %); slanted lines, and lines that are not
+//! exactly one pixel wide (a 1 pt line at 125 %), are left to egui.
 
 use egui::emath::GuiRounding;
 use egui::epaint::{ClippedShape, Color32, Mesh, Pos2, Rect, Shape, Stroke, WHITE_UV};

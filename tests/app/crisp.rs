@@ -81,19 +81,15 @@ fn frame(ppp: f32, crisp: bool) -> (Vec<ClippedPrimitive>, egui::FullOutput, usi
         deltas.extend(later);
         out.textures_delta.set.insert(id, deltas);
     }
+    first.textures_delta.clear();
     let prims = ctx.tessellate(std::mem::take(&mut out.shapes), out.pixels_per_point);
     (prims, out, replaced)
 }
 
-fn render(prims: &[ClippedPrimitive], out: &egui::FullOutput) -> gpu::Image {
+fn render(prims: &[ClippedPrimitive], out: &mut egui::FullOutput) -> gpu::Image {
     let options = RendererOptions::default();
-    gpu::render_egui(
-        prims,
-        &out.textures_delta,
-        out.pixels_per_point,
-        (400, 300),
-        options,
-    )
+    let ppp = out.pixels_per_point;
+    gpu::render_egui(prims, &mut out.textures_delta, ppp, (400, 300), options)
 }
 
 /// Pixels the triangles of `prims` cover, clipped, counted once per triangle.
@@ -113,16 +109,16 @@ fn covered(prims: &[ClippedPrimitive]) -> f32 {
 #[test]
 fn hairlines_as_rectangles_draw_the_same_pixels() {
     for ppp in [1.0, 2.0] {
-        let (feathered, out_a, none) = frame(ppp, false);
-        let (crisp, out_b, replaced) = frame(ppp, true);
+        let (feathered, mut out_a, none) = frame(ppp, false);
+        let (crisp, mut out_b, replaced) = frame(ppp, true);
         assert_eq!(none, 0);
         // 48 painter hairlines, two separators and the plot's grid lines.
         // The 48 painter hairlines; at 100 % also the separators and the
         // plot's grid lines (one point wide, so two pixels at 200 %: left to egui).
         let want = if ppp == 1.0 { 51 } else { 48 };
         assert!(replaced >= want, "{ppp}: {replaced} replaced");
-        let a = render(&feathered, &out_a);
-        let b = render(&crisp, &out_b);
+        let a = render(&feathered, &mut out_a);
+        let b = render(&crisp, &mut out_b);
         let bg = a.px(399, 299);
         let drawn = a.rgba.chunks_exact(4).filter(|p| p[..3] != bg[..3]).count();
         assert!(drawn > 5000, "{ppp}: the frame shows lines: {drawn} pixels");

@@ -83,7 +83,7 @@ fn draw(options: RendererOptions) -> gpu::Image {
     let prims = ctx.tessellate(std::mem::take(&mut out.shapes), out.pixels_per_point);
     gpu::render_egui(
         &prims,
-        &out.textures_delta,
+        &mut out.textures_delta,
         out.pixels_per_point,
         (w, h),
         options,

@@ -97,12 +97,13 @@ pub fn is_thrust_yellow(p: [u8; 4]) -> bool {
     p[0] > 120 && p[1] > 100 && p[2] < 60 && (p[0] as i32 - p[1] as i32).abs() < 70
 }
 
-/// egui's tessellated frame `prims` (with the textures of `textures`)
-/// rendered by egui-wgpu's renderer with `options` into a `w` x `h`
-/// RGBA8 image cleared to [`BACKGROUND`], as the app's frame is.
+/// egui's tessellated frame `prims` (with the textures of `textures`, which
+/// are then cleared: they count as handled) rendered by egui-wgpu's
+/// renderer with `options` into a `w` x `h` RGBA8 image cleared to
+/// [`BACKGROUND`], as the app's frame is.
 pub fn render_egui(
     prims: &[egui::ClippedPrimitive],
-    textures: &egui::TexturesDelta,
+    textures: &mut egui::TexturesDelta,
     pixels_per_point: f32,
     (w, h): (u32, u32),
     options: RendererOptions,
@@ -115,6 +116,7 @@ pub fn render_egui(
             renderer.update_texture(&device, &queue, *id, delta);
         }
     }
+    textures.clear();
     let screen = ScreenDescriptor {
         size_in_pixels: [w, h],
         pixels_per_point,
