@@ -9,9 +9,9 @@ use tiltlab::app::crisp::hairlines_to_rects;
 
 use crate::gpu;
 
-/// A frame (no panel fills, so that what it covers is mostly lines) of egui_plot grids, separators and hairlines at fractional
-/// positions, both ways round, in colours with and without alpha, some
-/// crossing a clip rectangle's edge; `crisp`: with the hairlines replaced.
+/// A frame of an egui_plot grid, separators and hairlines at fractional
+/// positions, both ways round, in colours with alpha; no panel fills, so
+/// that what it covers is mostly lines. `crisp`: with the hairlines replaced.
 fn frame(ppp: f32, crisp: bool) -> (Vec<ClippedPrimitive>, egui::FullOutput, usize) {
     let ctx = egui::Context::default();
     ctx.set_pixels_per_point(ppp);
